@@ -13,7 +13,7 @@ TEST_STAMP := $(VENV)/.test-installed
 CHROMIUM   := /usr/bin/chromium
 SUDO       := $(if $(filter 0,$(shell id -u)),,sudo)
 
-.PHONY: run test lint typecheck unit bench lock clean screenshots
+.PHONY: run test lint typecheck unit bench audit lock clean screenshots
 
 run: $(RUN_STAMP)
 	$(BIN)/uvicorn app.main:app --host $(HOST) --port $(PORT) --no-access-log
@@ -23,6 +23,8 @@ test: $(TEST_STAMP) lint typecheck unit
 lint: $(TEST_STAMP)
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
+	$(BIN)/bandit -q -r app estimator
+	$(BIN)/hadolint Dockerfile
 
 typecheck: $(TEST_STAMP)
 	$(BIN)/mypy
@@ -33,6 +35,12 @@ unit: $(TEST_STAMP) $(CHROMIUM)
 bench: $(TEST_STAMP)
 	$(BIN)/python bench/run.py
 	$(BIN)/python bench/http_load.py
+
+# Known vulnerabilities in the pinned versions. --strict fails when a package could not be
+# checked, so unreachable vulnerability data is never mistaken for a clean result.
+audit: $(TEST_STAMP)
+	$(BIN)/pip-audit --strict --progress-spinner off -r requirements/run.lock
+	$(BIN)/pip-audit --strict --progress-spinner off -r requirements/test.lock
 
 $(CHROMIUM):
 	$(SUDO) apt-get update

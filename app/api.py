@@ -25,7 +25,16 @@ from app.problems import (
     invalid,
 )
 from app.schemas import EstimateRequest, EstimateResponse, Patient, SegmentsOut
-from app.service import export_text, finish, finish_json, run_many, run_recorded, segments_of, to_domain
+from app.service import (
+    export_text,
+    finish,
+    finish_json,
+    profile_of,
+    run_many,
+    run_recorded,
+    segments_of,
+    to_domain,
+)
 from app.settings import Settings, app_settings
 from app.sizing import MOTOR_COLUMNS, motor_check, motors_from_csv, population, sweep
 from app.sizing_schemas import (
@@ -134,9 +143,8 @@ async def estimate(request: Request) -> Response:
     result = await coalescer.estimate(to_domain(body))
     if kind == "text/csv":
         response = finish(body.model_copy(update={"include_profile": True}), result)
-        assert response.profile is not None
         return Response(
-            profile_csv(response.profile),
+            profile_csv(profile_of(response)),
             media_type="text/csv",
             headers=attachment("sts-torque-profile.csv"),
         )

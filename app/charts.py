@@ -11,9 +11,12 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from typing import Final
-from xml.sax.saxutils import escape
+
+# Escapes text into SVG; parses nothing.
+from xml.sax.saxutils import escape  # nosec B406
 
 from app.schemas import EstimateResponse
+from app.service import profile_of
 from estimator.estimate import PostureGeometry
 
 JOINT_LABELS: Final = {"ankle": "Ankle", "knee": "Knee", "hip": "Hip"}
@@ -77,8 +80,7 @@ def moment_chart(response: EstimateResponse, leg_share: float, assist: float) ->
     (what one actuator supplies), signed as physics.md; dashed lines mark plus and minus
     the rated peak torque; a dotted line marks seat-off.
     """
-    profile = response.profile
-    assert profile is not None
+    profile = profile_of(response)
     width, panel, left, right, top, gap = 640, 150, 64, 16, 12, 34
     height = top + 3 * (panel + gap)
     t_end = profile.time_s[-1]

@@ -159,7 +159,8 @@ def _limits(path: str) -> tuple[float | None, float | None]:
         ]
         model = inner[0] if inner else None
     lo = hi = None
-    assert info is not None
+    if info is None:
+        raise ValueError(f"{path!r} names no field of EstimateRequest")
     metadata = list(info.metadata)
     for arg in get_args(info.annotation):  # Optional[Annotated[float, Field(...)]]
         metadata += list(getattr(arg, "__metadata__", ()))

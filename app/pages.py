@@ -17,7 +17,7 @@ from app import charts, forms
 from app.downloads import attachment, profile_csv
 from app.problems import MEDIA_TYPE, FieldProblem, invalid
 from app.schemas import EstimateRequest, Patient
-from app.service import PageResult, page, segments_of
+from app.service import PageResult, page, profile_of, segments_of
 from app.templating import TEMPLATES
 from estimator import __version__
 from estimator.closed_form import DURATION_RANGE_S, HEIGHT_RANGE_M
@@ -139,9 +139,8 @@ def result_csv(request: Request) -> Response:
     result = _download(request)
     if isinstance(result, Response):
         return result
-    assert result.response.profile is not None  # page() always asks for it
     return Response(
-        profile_csv(result.response.profile),
+        profile_csv(profile_of(result.response)),
         media_type="text/csv",
         headers={**attachment("sts-torque-profile.csv"), "Cache-Control": "no-store"},
     )

@@ -17,7 +17,7 @@ from fastapi.responses import HTMLResponse
 from app import charts, forms
 from app.api import read_recording
 from app.pages import result_context
-from app.service import page_recorded
+from app.service import page_recorded, profile_of
 from app.templating import TEMPLATES
 from estimator import __version__
 from estimator.errors import InputError
@@ -101,9 +101,7 @@ async def recorded_page(request: Request) -> Response:
                 errors[where] = f"{exc.field}: {exc.message}" if where == "file" else exc.message
             else:
                 context.update(result_context(estimate_request, result))
-                rec, mod = result.response.profile, modelled.profile
-                assert rec is not None
-                assert mod is not None
+                rec, mod = profile_of(result.response), profile_of(modelled)
                 context["angle_svg"] = charts.angle_chart(
                     rec.time_s,
                     {

@@ -18,6 +18,7 @@ from app.schemas import (
     EstimateResponse,
     Patient,
     PostureIn,
+    ProfileOut,
     SegmentsOut,
 )
 from estimator.anthropometry import Body, contract_name, table_body
@@ -378,6 +379,19 @@ def run(req: EstimateRequest) -> EstimateResponse:
         For a cross-check on a server without Pinocchio.
     """
     return finish(req, estimate(to_domain(req)))
+
+
+def profile_of(response: EstimateResponse) -> ProfileOut:
+    """Return the response's profile, which its request asked for.
+
+    Raises
+    ------
+    RuntimeError
+        If the request did not ask for it (a bug in the caller).
+    """
+    if response.profile is None:
+        raise RuntimeError("the response has no profile: ask for include_profile")
+    return response.profile
 
 
 def finish(req: EstimateRequest, result: Estimate) -> EstimateResponse:

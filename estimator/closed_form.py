@@ -196,14 +196,16 @@ class Law:
         phase, gather, intercepts, slopes = self._lines
         lam = (height_m / gravity)[:, None] / (durations_s[:, phase] ** 2)  # (p, envelopes)
         values = (intercepts + slopes * lam[..., None]).max(axis=-1)  # (p, envelopes)
-        padded = np.concatenate([values, np.full((len(values), 1), -np.inf)], axis=1)
-        return np.asarray((body_mass_kg * gravity * height_m)[:, None] * padded[:, gather].max(axis=-1))
+        both = values[:, gather]  # (p, 3 joints, 2): a joint with one envelope has it twice
+        return np.asarray(
+            (body_mass_kg * gravity * height_m)[:, None] * np.maximum(both[..., 0], both[..., 1])
+        )
 
     @cached_property
     def _lines(self) -> tuple[NDArray[np.intp], NDArray[np.intp], FloatArray, FloatArray]:
         """The envelopes as arrays: phase index (e,), per joint its envelopes (3, 2), lines (e, L) twice.
 
-        Lines are padded with intercept -inf, a joint's envelopes with index e (a -inf column).
+        Lines are padded with intercept -inf; a joint with one envelope names it twice.
         """
         envs = [
             (p - 1, j, env)
@@ -213,13 +215,14 @@ class Law:
         width = max(len(env.intercepts) for _, _, env in envs)
         a = np.full((len(envs), width), -np.inf)
         b = np.zeros((len(envs), width))
-        gather = np.full((len(JOINTS), 2), len(envs))
+        gather = np.full((len(JOINTS), 2), -1)
         count = [0] * len(JOINTS)
         for row, (_, j, env) in enumerate(envs):
             a[row, : len(env.intercepts)] = env.intercepts
             b[row, : len(env.slopes)] = env.slopes
             gather[j, count[j]] = row
             count[j] += 1
+        gather[:, 1] = np.where(gather[:, 1] < 0, gather[:, 0], gather[:, 1])
         return np.array([p for p, _, _ in envs]), gather, a, b
 
     def governing(
@@ -248,7 +251,8 @@ class Law:
             )
             if best is None or line.peak_nm > best.peak_nm:
                 best = line
-        assert best is not None
+        if best is None:
+            raise ValueError(f"the law has no envelope for {joint!r}; valid: {', '.join(self.envelopes)}")
         return best
 
     def equation(self, joint: str) -> str:

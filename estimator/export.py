@@ -16,7 +16,9 @@ inputs; nothing in them identifies a person.
 from __future__ import annotations
 
 import math
-import xml.etree.ElementTree as ET
+
+# Builds documents, never parses one.
+import xml.etree.ElementTree as ET  # nosec B405
 from typing import Final
 
 import numpy as np
