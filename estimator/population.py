@@ -25,7 +25,7 @@ import numpy as np
 
 from estimator.dynamics import FloatArray
 from estimator.errors import InputError
-from estimator.estimate import Estimate, Request, estimate_many
+from estimator.estimate import Estimate, Request, estimate_many, estimate_table_patients
 from estimator.rating import Rating
 from estimator.rise import JOINTS
 
@@ -179,6 +179,70 @@ def size(population: Population, heights: int = GRID_HEIGHTS, masses: int = GRID
         heights_m=h_grid,
         rated_per_kg_nm=rated_per_kg,
         exact=exact,
+    )
+
+
+@dataclass(frozen=True)
+class Exhaustive:
+    """Every patient of a population grid estimated, worst case per joint.
+
+    Attributes
+    ----------
+    patients : int
+        How many were estimated (masses x heights x sexes x paces).
+    peak_nm, rated_peak_torque_nm : dict of str to float
+        Per joint, the largest need (both legs) and its actuator rating. [N*m]
+    governing : dict of str to Governing
+        Per joint, whose need it is.
+    """
+
+    patients: int
+    peak_nm: dict[str, float]
+    rated_peak_torque_nm: dict[str, float]
+    governing: dict[str, Governing]
+
+
+#: Patients estimated together by :func:`exhaustive`: bounds memory whatever the grid.
+EXHAUSTIVE_CHUNK: Final = 16_384
+
+
+def exhaustive(population: Population, heights: int, masses: int) -> Exhaustive:
+    """Return the worst case of every patient on a ``masses`` x ``heights`` grid, by brute force.
+
+    The check on :func:`size`'s scaling-law shortcut: each patient's full estimate (peaks,
+    ratings, balance, sensitivities), :data:`EXHAUSTIVE_CHUNK` patients at a time, so
+    memory stays bounded for a million patients or more.
+    """
+    h_grid = np.linspace(*population.height_range_m, heights)
+    m_grid = np.linspace(*population.mass_range_kg, masses)
+    mass, height = (a.reshape(-1) for a in np.meshgrid(m_grid, h_grid, indexing="ij"))
+    worst: dict[str, tuple[float, float, Governing]] = {}
+    count = 0
+    for sex in population.sexes:
+        base = replace(
+            population.template or Request(body_mass_kg=1.0, height_m=1.0, sex=sex),
+            sex=sex,
+            anthropometry=population.anthropometry,
+            segments={},
+            rating=population.rating,
+        )
+        for pace in population.paces:
+            for lo in range(0, len(mass), EXHAUSTIVE_CHUNK):
+                m, h = mass[lo : lo + EXHAUSTIVE_CHUNK], height[lo : lo + EXHAUSTIVE_CHUNK]
+                durations = np.broadcast_to(np.asarray(pace, dtype=float), (len(m), 2))
+                result = estimate_table_patients(base, m, h, np.ascontiguousarray(durations))
+                peaks, rated = result.summary.peak_nm, result.ratings[0]
+                count += len(m)
+                for j, name in enumerate(JOINTS):
+                    k = int(np.argmax(peaks[:, j]))
+                    if name not in worst or peaks[k, j] > worst[name][0]:
+                        who = Governing(float(m[k]), float(h[k]), sex, *pace)
+                        worst[name] = (float(peaks[k, j]), float(rated[k, j]), who)
+    return Exhaustive(
+        patients=count,
+        peak_nm={n: worst[n][0] for n in JOINTS},
+        rated_peak_torque_nm={n: worst[n][1] for n in JOINTS},
+        governing={n: worst[n][2] for n in JOINTS},
     )
 
 

@@ -29,7 +29,7 @@ from estimator.anthropometry import SEGMENTS, Body, Segment, resize
 from estimator.dynamics import Chain, FloatArray, gravity_moments, joint_moments
 from estimator.errors import InputError
 from estimator.posture import Posture
-from estimator.rise import GRID_POINTS, LOADED, Group, GroupSummary, Phase
+from estimator.rise import GRID_POINTS, LOADED, Group, GroupSummary, Phase, UnitRise
 from estimator.trajectory import shape
 
 #: Segment values the peak is differentiated by (per leg for shank and thigh).
@@ -121,7 +121,7 @@ def group_sensitivity(group: Group, summary: GroupSummary, postures_of: PostureR
     sets it, by quadratic interpolation between the three grid instants around it.
     """
     h = RELATIVE_STEP
-    memo = _memo(group.unit.body, postures_of)
+    memo = _memo(group.unit, postures_of)
     n = memo.grid
     mass, height = group.mass_kg, group.height_m
     rows = np.arange(len(mass))[:, None]
@@ -163,8 +163,9 @@ def _bodies(unit: Body) -> list[tuple[Body, float]]:
 
 
 @lru_cache(maxsize=64)
-def _memo(unit: Body, postures_of: PostureRule) -> _Memo:
-    return _Memo(unit, postures_of)
+def _memo(unit: UnitRise, postures_of: PostureRule) -> _Memo:
+    """Return the memo of a unit rise's proportions under a posture rule (both by identity)."""
+    return _Memo(unit.body, postures_of)
 
 
 class _Memo:

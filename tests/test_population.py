@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from estimator.estimate import Request, estimate
-from estimator.population import Population, coverage, size
+from estimator.population import Population, coverage, exhaustive, size
 from estimator.rating import Rating
 from estimator.rise import JOINTS
 
@@ -89,3 +89,20 @@ def test_coverage_edge() -> None:
             ]
             fits = all(r.ratings[j].rated_peak_torque_nm <= cap for r in needs for j, cap in capacity.items())
             assert fits == ok, (h, m)
+
+
+def test_exhaustive_estimates_agree_with_the_scaling_law_shortcut() -> None:
+    # Brute force over every grid patient (chunked) against size(), which evaluates only the
+    # heaviest patient at each height: the same worst case, to rounding.
+    population = Population(
+        mass_range_kg=(35.0, 160.0), height_range_m=(1.45, 2.05), paces=((0.7, 1.3), (0.5, 0.9))
+    )
+    shortcut = size(population, heights=30, masses=30)
+    brute = exhaustive(population, heights=30, masses=30)
+    assert brute.patients == 30 * 30 * 2 * 2
+    for joint in JOINTS:
+        assert brute.peak_nm[joint] == pytest.approx(shortcut.peak_nm[joint], rel=1e-12)
+        assert brute.rated_peak_torque_nm[joint] == pytest.approx(
+            shortcut.rated_peak_torque_nm[joint], rel=1e-12
+        )
+        assert brute.governing[joint] == shortcut.governing[joint]
