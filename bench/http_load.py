@@ -1,9 +1,14 @@
-"""HTTP throughput of a server started like `make run`, side by side with /healthz.
+"""HTTP figures of a server started like `make run`, measured with wrk (`make bench`).
 
-Starts uvicorn exactly as the Makefile does, on a free port, then drives it from this
-process with keep-alive connections on several threads (stdlib http.client), and prints
-requests per second for /healthz and a default estimate, and patients per second for a
-batch, with their ratios. Figures, not assertions: these machines are shared and noisy.
+- /api/v1/estimate (default patient, no profile) beside /healthz: the same server, the same
+  number of connections, one run after the other; the ratio is the issue's figure. Also at
+  a single connection, where no two requests can share an estimator call.
+- a batch of 100 patients per request, in patients per second beside single requests;
+- the result page with its pictures beside the API estimate, in the server's own time
+  (medians of its access log, which holds method, path, status and duration only);
+- cold start: `make run` (installed) to the first answered request.
+
+Figures, not assertions: these machines are shared and noisy; compare ratios of one run.
 """
 
 from __future__ import annotations
@@ -12,97 +17,59 @@ import argparse
 import http.client
 import json
 import os
-import signal
-import socket
+import re
+import statistics
 import subprocess
 import sys
-import threading
+import tempfile
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+from serving import ROOT, free_port, requests_per_second, start, stop, wait_ready, wrk
+
 DEFAULT = {"patient": {"body_mass_kg": 75.0, "height_m": 1.75, "sex": "male"}}
+POST = Path(__file__).with_name("post.lua")
 
 
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return int(s.getsockname()[1])
+def _body_file(document: object) -> str:
+    path = Path(tempfile.mkdtemp()) / "body.json"
+    path.write_text(json.dumps(document))
+    return str(path)
 
 
-def start_server(port: int, workers: int = 1, log: Path | None = None) -> subprocess.Popen[bytes]:
-    cmd = [
-        str(ROOT / ".venv/bin/uvicorn"),
-        "app.main:app",
-        "--host",
-        "127.0.0.1",
-        "--port",
-        str(port),
-        "--no-access-log",
-        "--workers",
-        str(workers),
-    ]
-    env = {**os.environ, "STS_ACCESS_LOG": "true" if log else "false"}
-    sink = log.open("w") if log else subprocess.DEVNULL
-    proc = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=sink, stderr=sink, start_new_session=True)
-    deadline = time.monotonic() + 60
-    while time.monotonic() < deadline:
-        try:
-            conn = http.client.HTTPConnection("127.0.0.1", port, timeout=2)
-            conn.request("GET", "/healthz")
-            if conn.getresponse().status == 200:
-                return proc
-        except OSError:
-            time.sleep(0.1)
-    proc.kill()
-    raise RuntimeError("server did not start")
+def throughput(seconds: float, connections: int, batch: int) -> None:
+    port = free_port()
+    proc = start(port)
+    base = f"http://127.0.0.1:{port}"
+    single, many = _body_file(DEFAULT), _body_file({"requests": [DEFAULT] * batch})
+    try:
+        os.environ["BODY_FILE"] = single
+        wrk(f"{base}/api/v1/estimate", 2, connections, POST)  # warm
+        for c in (connections, 1):
+            health = requests_per_second(wrk(f"{base}/healthz", seconds, c))
+            os.environ["BODY_FILE"] = single
+            est = requests_per_second(wrk(f"{base}/api/v1/estimate", seconds, c, POST))
+            print(
+                f"http       {c:2d} connections: /healthz {health:6.0f} requests/s, /api/v1/estimate "
+                f"{est:6.0f} requests/s (ratio {est / health:.2f})"
+            )
+            if c == connections:
+                single_rate = est
+        os.environ["BODY_FILE"] = many
+        patients = batch * requests_per_second(wrk(f"{base}/api/v1/estimate/batch", seconds, 8, POST))
+        print(
+            f"http       batches of {batch}: {patients:6.0f} patients/s "
+            f"(ratio {patients / single_rate:.1f} to single requests at {connections} connections)"
+        )
+    finally:
+        stop(proc)
 
 
-def stop_server(proc: subprocess.Popen[bytes]) -> None:
-    os.killpg(proc.pid, signal.SIGTERM)
-    proc.wait(timeout=30)
-
-
-def drive(
-    port: int, method: str, path: str, body: bytes | None, seconds: float, threads: int
-) -> tuple[int, float]:
-    """Send the same request from ``threads`` keep-alive connections for ``seconds``; (count, elapsed)."""
-    counts = [0] * threads
-    stop = time.monotonic() + seconds
-    errors: list[str] = []
-
-    def worker(k: int) -> None:
-        conn = http.client.HTTPConnection("127.0.0.1", port, timeout=60)
-        headers = {"Content-Type": "application/json"} if body is not None else {}
-        while time.monotonic() < stop:
-            conn.request(method, path, body=body, headers=headers)
-            r = conn.getresponse()
-            r.read()
-            if r.status != 200:
-                errors.append(f"{path} {r.status}")
-                return
-            counts[k] += 1
-
-    start = time.monotonic()
-    pool = [threading.Thread(target=worker, args=(k,)) for k in range(threads)]
-    for t in pool:
-        t.start()
-    for t in pool:
-        t.join()
-    if errors:
-        raise RuntimeError(errors[0])
-    return sum(counts), time.monotonic() - start
-
-
-def server_times(count: int = 60) -> dict[str, float]:
-    """Return the server's own median duration [ms] per route, from its access log."""
-    import re
-    import statistics
-    import tempfile
-
+def server_times(count: int = 60) -> None:
+    """The server's own median duration per route, from its access log."""
     port = free_port()
     log = Path(tempfile.mkdtemp()) / "access.log"
-    proc = start_server(port, log=log)
+    proc = start(port, log=log)
     page = "/?mass=75&height=175&sex=male&gear=100"
     body = json.dumps({**DEFAULT, "rating": {"gear_ratio": 100.0}}).encode()
     try:
@@ -113,45 +80,54 @@ def server_times(count: int = 60) -> dict[str, float]:
             conn.request("POST", "/api/v1/estimate", body=body, headers={"Content-Type": "application/json"})
             conn.getresponse().read()
     finally:
-        stop_server(proc)
+        stop(proc)
     found: dict[str, list[float]] = {"GET /": [], "POST /api/v1/estimate": []}
     for line in log.read_text().splitlines():
         m = re.search(r"access (GET /|POST /api/v1/estimate) 200 ([0-9.]+)ms", line)
         if m:
             found[m.group(1)].append(float(m.group(2)))
-    return {k: statistics.median(v[5:]) for k, v in found.items()}
+    page_ms, api_ms = (statistics.median(found[k][5:]) for k in ("GET /", "POST /api/v1/estimate"))
+    print(
+        f"server     result page with pictures {page_ms:.2f} ms, API estimate {api_ms:.2f} ms "
+        f"(ratio {page_ms / api_ms:.1f}; medians of the server's access log)"
+    )
+
+
+def cold_start() -> None:
+    """`make run` on an installed checkout to the first /healthz and the first estimate."""
+    port = free_port()
+    started = time.monotonic()
+    proc = subprocess.Popen(
+        ["make", "run", f"PORT={port}"],
+        cwd=ROOT,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
+    try:
+        ready = wait_ready(port)
+        conn = http.client.HTTPConnection("127.0.0.1", port, timeout=30)
+        conn.request(
+            "POST", "/api/v1/estimate", body=json.dumps(DEFAULT), headers={"Content-Type": "application/json"}
+        )
+        assert conn.getresponse().status == 200
+        first = time.monotonic() - started
+    finally:
+        stop(proc)
+    print(
+        f"start      make run (installed) to the first /healthz: {ready:.2f} s; first estimate: {first:.2f} s"
+    )
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--seconds", type=float, default=5.0)
-    parser.add_argument("--threads", type=int, default=4)
-    parser.add_argument("--batch", type=int, default=1000)
+    parser.add_argument("--seconds", type=float, default=10.0)
+    parser.add_argument("--connections", type=int, default=64)
+    parser.add_argument("--batch", type=int, default=100)
     args = parser.parse_args()
-    port = free_port()
-    proc = start_server(port)
-    try:
-        single = json.dumps(DEFAULT).encode()
-        batch = json.dumps({"requests": [DEFAULT] * args.batch}).encode()
-        drive(port, "POST", "/api/v1/estimate", single, 1.0, args.threads)  # warm
-        n_h, t_h = drive(port, "GET", "/healthz", None, args.seconds, args.threads)
-        n_e, t_e = drive(port, "POST", "/api/v1/estimate", single, args.seconds, args.threads)
-        n_b, t_b = drive(port, "POST", "/api/v1/estimate/batch", batch, args.seconds, args.threads)
-    finally:
-        stop_server(proc)
-    healthz, est, patients = n_h / t_h, n_e / t_e, n_b * args.batch / t_b
-    print(f"http       /healthz                {healthz:8.0f} requests/s ({args.threads} connections)")
-    print(f"http       /api/v1/estimate        {est:8.0f} requests/s = {est / healthz:.2f} x /healthz")
-    print(
-        f"http       /api/v1/estimate/batch  {patients:8.0f} patients/s in batches of {args.batch} "
-        f"= {patients / est:.1f} x single requests"
-    )
-    times = server_times()
-    page_ms, api_ms = times["GET /"], times["POST /api/v1/estimate"]
-    print(
-        f"server     result page with pictures {page_ms:.1f} ms, API estimate {api_ms:.1f} ms "
-        f"(ratio {page_ms / api_ms:.1f}; medians of the server's access log)"
-    )
+    throughput(args.seconds, args.connections, args.batch)
+    server_times()
+    cold_start()
     sys.stdout.flush()
 
 

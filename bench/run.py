@@ -1,8 +1,11 @@
 """Measurements: figures and ratios printed, never asserted (`make bench`).
 
 Sections:
-- estimate: in-process time of one default estimate (median of repeated runs);
+- estimate: in-process time of one default estimate (median of repeated runs), beside
+  Pinocchio's RNEA called sample by sample in a Python loop on the same motion samples;
 - crosscheck: the Pinocchio cross-check's time beside the numpy estimate's;
+- batch: 10,000 table patients as one array batch beside 10,000 single estimates;
+- sweep: a million-patient population sweep, chunked, its time and the process's peak memory;
 - law: cold derivation time of the closed-form law per table and sex;
 - population: a 50 x 50 population answer beside the brute-force grid it replaces;
 - envelope: worst closed-form error over a dense sweep of the validity envelope;
@@ -42,10 +45,74 @@ def _median_seconds(fn: Callable[[], object], repeat: int) -> float:
 
 
 def bench_estimate(repeat: int) -> None:
+    from estimator import engine
+
     request = Request(75.0, 1.75, "male")
-    estimate(request)  # warm: law derived and cached
-    seconds = _median_seconds(lambda: estimate(request), repeat)
-    print(f"estimate   one default estimate in-process: {seconds * 1e3:.2f} ms (median of {repeat})")
+    result = estimate(request)  # warm: law derived and cached
+    p1, p2 = result.phases
+    q, qd, qdd = (
+        np.concatenate([getattr(p1.samples, k), getattr(p2.samples, k)]) for k in ("q", "qd", "qdd")
+    )
+    model = engine.build_model(engine.links(result.body))
+    engine.rnea_moments(model, q[:10], qd[:10], qdd[:10])  # warm: engine imported once
+    ours = _median_seconds(lambda: estimate(request), repeat)
+    theirs = _median_seconds(lambda: engine.rnea_moments(model, q, qd, qdd), max(repeat // 10, 9))
+    print(
+        f"estimate   one default estimate in-process: {ours * 1e3:.3f} ms (median of {repeat}); "
+        f"pinocchio.rnea sample by sample on its {len(q)} motion samples: {theirs * 1e3:.2f} ms "
+        f"(ratio {theirs / ours:.1f})"
+    )
+
+
+def bench_batch(patients: int) -> None:
+    from estimator.estimate import estimate_table_patients
+
+    rng = np.random.default_rng(1)
+    mass, height = rng.uniform(30.0, 250.0, patients), rng.uniform(1.2, 2.1, patients)
+    durations = rng.uniform(0.3, 5.0, (patients, 2))
+    template = Request(75.0, 1.75, "male")
+    estimate_table_patients(template, mass[:10], height[:10], durations[:10])  # warm
+    singles = [
+        Request(float(m), float(h), "male", phase1_duration_s=float(t1), phase2_duration_s=float(t2))
+        for m, h, (t1, t2) in zip(mass, height, durations, strict=True)
+    ]
+    t = time.perf_counter()
+    for request in singles:
+        estimate(request)
+    one_by_one = time.perf_counter() - t
+    together = min(
+        _timed(lambda: estimate_table_patients(template, mass, height, durations)) for _ in range(3)
+    )
+    print(
+        f"batch      {patients} patients as one array batch: {together * 1e3:.0f} ms; as {patients} "
+        f"single estimates: {one_by_one:.2f} s (ratio {one_by_one / together:.0f})"
+    )
+
+
+def bench_sweep(heights: int, masses: int) -> None:
+    import resource
+
+    from estimator.population import EXHAUSTIVE_CHUNK, Population, exhaustive, size
+
+    population = Population(mass_range_kg=(40.0, 140.0), height_range_m=(1.5, 2.0), sexes=("female", "male"))
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    t = time.perf_counter()
+    brute = exhaustive(population, heights=heights, masses=masses)
+    seconds = time.perf_counter() - t
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    agree = max(abs(brute.peak_nm[j] / size(population).peak_nm[j] - 1.0) for j in JOINTS)
+    print(
+        f"sweep      {brute.patients:,} patients ({masses} masses x {heights} heights x 2 sexes), "
+        f"chunks of {EXHAUSTIVE_CHUNK}: {seconds:.1f} s ({seconds / brute.patients * 1e6:.1f} us per "
+        f"patient); peak RSS {peak:.0f} MB (before {before:.0f} MB); worst case differs from "
+        f"the scaling-law answer by {agree:.1e}"
+    )
+
+
+def _timed(fn: Callable[[], object]) -> float:
+    t = time.perf_counter()
+    fn()
+    return time.perf_counter() - t
 
 
 def bench_cross_check(repeat: int) -> None:
@@ -85,12 +152,20 @@ def bench_population(brute: bool) -> None:
 
 
 def bench_law() -> None:
+    from estimator import estimate as estimate_module
+    from estimator import rise
+
     for table, sex in TABLES:
         closed_form.derive.cache_clear()
+        estimate_module._table_kind.cache_clear()
+        rise.unit_rise.cache_clear()
         t = time.perf_counter()
         estimate(Request(75.0, 1.75, sex, table))
         cold = time.perf_counter() - t
-        print(f"law        {table:13s} {sex:6s} first estimate incl. derivation: {cold * 1e3:.0f} ms")
+        print(
+            f"law        {table:13s} {sex:6s} first estimate incl. law, envelopes and unit rise: "
+            f"{cold * 1e3:.0f} ms"
+        )
 
 
 def bench_envelope(points: int) -> None:
@@ -132,10 +207,15 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--repeat", type=int, default=300)
     parser.add_argument("--envelope-points", type=int, default=10)
+    parser.add_argument("--batch", type=int, default=10_000)
+    parser.add_argument("--sweep-heights", type=int, default=500)
+    parser.add_argument("--sweep-masses", type=int, default=1000)
     parser.add_argument("--no-brute", action="store_true", help="skip the slow brute-force population grid")
     args = parser.parse_args()
     bench_estimate(args.repeat)
     bench_cross_check(args.repeat)
+    bench_batch(args.batch)
+    bench_sweep(args.sweep_heights, args.sweep_masses)
     bench_law()
     bench_population(not args.no_brute)
     bench_defaults()
