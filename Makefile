@@ -11,6 +11,7 @@ RUN_STAMP  := $(VENV)/.run-installed
 TEST_STAMP := $(VENV)/.test-installed
 # Browser tests drive Debian's Chromium (never a browser downloaded by Playwright).
 CHROMIUM   := /usr/bin/chromium
+WRK        := /usr/bin/wrk
 SUDO       := $(if $(filter 0,$(shell id -u)),,sudo)
 
 .PHONY: run test lint typecheck unit bench audit lock clean screenshots
@@ -32,9 +33,11 @@ typecheck: $(TEST_STAMP)
 unit: $(TEST_STAMP) $(CHROMIUM)
 	$(BIN)/pytest
 
-bench: $(TEST_STAMP)
+# Figures and ratios of one run on this machine (README, Performance); wrk is Debian's.
+bench: $(TEST_STAMP) $(WRK)
 	$(BIN)/python bench/run.py
 	$(BIN)/python bench/http_load.py
+	$(BIN)/python bench/load.py
 
 # Known vulnerabilities in the pinned versions. --strict fails when a package could not be
 # checked, so unreachable vulnerability data is never mistaken for a clean result.
@@ -45,6 +48,10 @@ audit: $(TEST_STAMP)
 $(CHROMIUM):
 	$(SUDO) apt-get update
 	$(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends chromium
+
+$(WRK):
+	$(SUDO) apt-get update
+	$(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends wrk
 
 screenshots: $(TEST_STAMP) $(CHROMIUM)
 	$(BIN)/python docs/screenshots.py

@@ -33,7 +33,8 @@ MIXED = Path(__file__).with_name("mixed.lua")
 LIFECYCLE = re.compile(
     r"INFO:\s+(Started server process|Waiting for application (startup|shutdown)|Application "
     r"(startup|shutdown) complete|Uvicorn running on http://127\.0\.0\.1:\d+ \(Press CTRL\+C to quit\)|"
-    r"Shutting down|Finished server process)"
+    r"Shutting down|Waiting for background tasks to complete\. \(CTRL\+C to force quit\)|"
+    r"Finished server process)"
 )
 ACCESS = re.compile(
     r"^\d{4}-\d\d-\d\d \d\d:\d\d:\d\d,\d{3} access (GET|POST) (/[a-z0-9/._-]*) (\d{3}) ([0-9.]+)ms$"

@@ -25,7 +25,8 @@ ACCESS = re.compile(
 LIFECYCLE = re.compile(
     r"^INFO:\s+(Started server process \[\d+\]|Waiting for application (startup|shutdown)\.|"
     r"Application (startup|shutdown) complete\.|Uvicorn running on http://127\.0\.0\.1:\d+ "
-    r"\(Press CTRL\+C to quit\)|Shutting down|Finished server process \[\d+\])$"
+    r"\(Press CTRL\+C to quit\)|Shutting down|Waiting for background tasks to complete\. "
+    r"\(CTRL\+C to force quit\)|Finished server process \[\d+\])$"
 )
 CACHES = {".venv", ".git", "__pycache__", ".mypy_cache", ".pytest_cache", ".ruff_cache"}
 
