@@ -26,14 +26,15 @@ from app.problems import (
 )
 from app.schemas import EstimateRequest, EstimateResponse, Patient, SegmentsOut
 from app.service import (
+    documents_many,
     export_text,
     finish,
     finish_json,
     profile_of,
-    run_many,
     run_recorded,
     segments_of,
     to_domain,
+    to_json,
 )
 from app.settings import Settings, app_settings
 from app.sizing import MOTOR_COLUMNS, motor_check, motors_from_csv, population, sweep
@@ -196,25 +197,28 @@ def estimate_batch(body: BatchRequest, settings: Annotated[Settings, Depends(app
             status_code=413,
             detail=f"A batch holds at most {settings.max_batch} requests; split it.",
         )
-    items: list[BatchItem | None] = [None] * len(body.requests)
+    # Answered as plain documents serialised once, as the single route does: the same shape
+    # as BatchResponse (test_api validates it), without building a model per patient.
+    items: list[dict[str, Any] | None] = [None] * len(body.requests)
     valid: list[tuple[int, EstimateRequest]] = []
     for i, raw in enumerate(body.requests):
         try:
             valid.append((i, EstimateRequest.model_validate(raw)))
         except ValidationError as exc:
             problems = field_problems(exc.errors(include_url=False, include_input=False))
-            items[i] = BatchItem(ok=False, problem=invalid(problems))
-    answers = run_many([req for _, req in valid])
+            items[i] = _refused(invalid(problems))
+    answers = documents_many([req for _, req in valid])
     for (i, _), answer in zip(valid, answers, strict=True):
         items[i] = (
-            BatchItem(ok=False, problem=from_input_error(answer))
+            _refused(from_input_error(answer))
             if isinstance(answer, InputError)
-            else BatchItem(ok=True, result=answer)
+            else {"ok": True, "result": answer, "problem": None}
         )
-    return Response(
-        BatchResponse(results=[item for item in items if item is not None]).model_dump_json(),
-        media_type="application/json",
-    )
+    return Response(to_json({"results": items}), media_type="application/json")
+
+
+def _refused(problem: Problem) -> dict[str, Any]:
+    return {"ok": False, "result": None, "problem": problem.model_dump(mode="json")}
 
 
 class AnthropometryQuery(Patient):

@@ -11,7 +11,7 @@ from functools import lru_cache
 from typing import Any, Final
 
 import numpy as np
-from pydantic_core import to_json
+import orjson
 
 from app.schemas import (
     EstimateRequest,
@@ -104,7 +104,9 @@ def to_domain(req: EstimateRequest) -> Request:
 Document = dict[str, Any]
 
 
+@lru_cache(maxsize=1024)
 def _posture(p: Posture) -> Document:
+    """Return the posture in degrees; cached, as a table kind's postures are every patient's (read only)."""
     ankle, knee, hip = p.degrees()
     return {"ankle_dorsiflexion_deg": ankle, "knee_flexion_deg": knee, "hip_flexion_deg": hip}
 
@@ -200,7 +202,13 @@ def _closed_form(result: Estimate) -> Document:
 
 
 def _nullable(values: np.ndarray) -> list[float | None]:
-    return [None if math.isnan(v) else v for v in values.tolist()]
+    """Return the values as a list, NaN (not defined there) as None."""
+    missing = np.isnan(values)
+    if not missing.any():
+        return list(values.tolist())
+    out = values.astype(object)
+    out[missing] = None
+    return list(out.tolist())
 
 
 def _profile(result: Estimate) -> Document:
@@ -345,8 +353,10 @@ def document(req: EstimateRequest, result: Estimate, check: CrossCheck | None = 
     }
 
 
-def run_many(requests: list[EstimateRequest]) -> list[EstimateResponse | InputError]:
-    """Return each request's response, or why there is none, in order (one vectorised pass).
+def documents_many(requests: list[EstimateRequest]) -> list[Document | InputError]:
+    """Return each request's response document, or why there is none, in order (one vectorised pass).
+
+    The documents of :func:`finish_json`, for the batch route to serialise as they are.
 
     Raises
     ------
@@ -357,9 +367,14 @@ def run_many(requests: list[EstimateRequest]) -> list[EstimateResponse | InputEr
     return [
         result
         if isinstance(result, InputError)
-        else respond(req, result, cross_check(result) if req.cross_check else None)
+        else document(req, result, cross_check(result) if req.cross_check else None)
         for req, result in zip(requests, results, strict=True)
     ]
+
+
+def to_json(data: object) -> bytes:
+    """Return ``data`` as JSON bytes: NaN and infinity as null (as the models), numpy scalars as numbers."""
+    return orjson.dumps(data, option=orjson.OPT_SERIALIZE_NUMPY)
 
 
 def segments_of(patient: Patient) -> SegmentsOut:
@@ -413,7 +428,7 @@ def finish_json(req: EstimateRequest, result: Estimate) -> bytes:
     schemathesis checks every operation) instead of at every request.
     """
     check = cross_check(result) if req.cross_check else None
-    return to_json(document(req, result, check), inf_nan_mode="null")
+    return to_json(document(req, result, check))
 
 
 def export_text(req: EstimateRequest, fmt: str) -> str:

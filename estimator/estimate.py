@@ -543,7 +543,7 @@ class GroupEstimate:
             cop_track(group, k) if summary.cop_track_m is None else summary.cop_track_m[k],
             *cop[k],
         )
-        joints = {name: summary.joint(group.durations_s, k, j) for j, name in enumerate(JOINTS)}
+        joints = {name: summary.joint((t1, t2), k, j) for j, name in enumerate(JOINTS)}
         return Estimate(
             request=request,
             scenario=scenario,
@@ -828,7 +828,8 @@ def estimate_recorded(
     )
     rise = analyse(scenario, motion, seat_off, detected)
     durations = np.array([[scenario.phase1_duration_s, scenario.phase2_duration_s]])
-    joints = {name: rise.summary.joint(durations, 0, j) for j, name in enumerate(JOINTS)}
+    times = (scenario.phase1_duration_s, scenario.phase2_duration_s)
+    joints = {name: rise.summary.joint(times, 0, j) for j, name in enumerate(JOINTS)}
     law = _law(request)
     law_peaks = law.peaks(np.array([mass]), np.array([height]), durations)[0]
     peaks = rise.summary.peak_nm[0]

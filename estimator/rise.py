@@ -595,11 +595,11 @@ class GroupSummary:
         """Largest |moment| over the phases each joint is loaded in. [N*m], (p, 3)"""
         return np.asarray((np.abs(self.phase_peak) * _LOADED).max(axis=1))
 
-    def joint(self, durations_s: FloatArray, patient: int, j: int) -> JointSummary:
-        """Return patient ``patient``'s summary of joint ``j`` (``durations_s`` (p, 2) [s])."""
+    def joint(self, durations_s: tuple[float, float], patient: int, j: int) -> JointSummary:
+        """Return patient ``patient``'s summary of joint ``j`` (``durations_s`` theirs [s])."""
         peaks, instants, rms, speed, power = self._lists
         (p1, p2), (s1, s2) = peaks[patient][j], instants[patient][j]
-        t1, t2 = durations_s[patient].tolist()
+        t1, t2 = durations_s
         first = LOADED[1][j] and abs(p1) >= abs(p2)  # the phase that sets the peak
         signed = p1 if first else p2
         return JointSummary(
