@@ -15,6 +15,8 @@ from typing import Final
 # Escapes text into SVG; parses nothing.
 from xml.sax.saxutils import escape  # nosec B406
 
+import numpy as np
+
 from app.schemas import EstimateResponse
 from app.service import profile_of
 from estimator.estimate import PostureGeometry
@@ -52,6 +54,16 @@ def _text(x: float, y: float, text: str, cls: str = "tick", anchor: str = "start
 
 def _polyline(points: Sequence[tuple[float, float]], cls: str) -> str:
     return f'<polyline points="{" ".join(f"{_n(x)},{_n(y)}" for x, y in points)}" class="{cls}"/>'
+
+
+def _path_data(xs: np.ndarray, ys: np.ndarray) -> str:
+    """Return SVG path data through the points, one decimal (``_n``): ``M x,y L x,y ...``.
+
+    One %-format over all points: a Python format call per number costs more than the rest
+    of the page's chart.
+    """
+    flat = np.column_stack([xs, ys]).ravel().tolist()
+    return ("M%.1f,%.1f" + " L%.1f,%.1f" * (len(flat) // 2 - 1)) % tuple(flat)
 
 
 def _frame(x: float, y: float, w: float, h: float) -> str:
@@ -101,10 +113,12 @@ def moment_chart(response: EstimateResponse, leg_share: float, assist: float) ->
     for row, name in enumerate(("ankle", "knee", "hip")):
         series = getattr(profile, f"{name}_moment_nm")
         rated = getattr(response.joints, name).rated_peak_torque_nm
-        points = [(x, m * factor) for x, m in zip(profile.time_s, series, strict=True) if m is not None]
-        values = [v for _, v in points] + [rated, -rated]
-        pad = 0.08 * ((max(values) - min(values)) or 1.0)
-        lo, hi = min(values) - pad, max(values) + pad
+        moment = np.array(series, dtype=float)  # a missing sample (None) becomes NaN
+        known = ~np.isnan(moment)
+        times, torques = np.asarray(profile.time_s)[known], moment[known] * factor
+        top_value, bottom_value = max(float(torques.max()), rated), min(float(torques.min()), -rated)
+        pad = 0.08 * ((top_value - bottom_value) or 1.0)
+        lo, hi = bottom_value - pad, top_value + pad
         y0 = top + row * (panel + gap)
 
         def y_of(v: float, y0: float = y0, lo: float = lo, hi: float = hi) -> float:
@@ -118,10 +132,9 @@ def moment_chart(response: EstimateResponse, leg_share: float, assist: float) ->
         for sign in (1, -1):
             parts.append(_line(left, y_of(sign * rated), width - right, y_of(sign * rated), "rated"))
         parts.append(_line(x_of(seat_off), y0, x_of(seat_off), y0 + panel, "seatoff"))
-        path = " ".join(
-            f"{'M' if i == 0 else 'L'}{_n(x_of(x))},{_n(y_of(v))}" for i, (x, v) in enumerate(points)
-        )
-        parts.append(f'<path d="{path}" class="curve"/>')
+        xs = left + (times / t_end) * (width - left - right)  # x_of and y_of, elementwise
+        ys = y0 + panel - (torques - lo) / (hi - lo) * panel
+        parts.append(f'<path d="{_path_data(xs, ys)}" class="curve"/>')
         parts.append(
             _text(left + 6, y0 + 15, f"{JOINT_LABELS[name]} [N·m]; rated ±{rated:.0f}", "panel-title")
         )

@@ -3,6 +3,12 @@
 The route reads the form, makes one call into :mod:`app.service` and hands its result to
 the template; the downloads hand the same result to JSON and CSV. A refused value re-shows
 the form as typed, with the message beside the field and no results.
+
+The routes are ``async`` although they never await: a page is a few milliseconds of work
+under the GIL, which a worker thread cannot run in parallel, and handing it to one cost
+1.5 ms more per page (server time 8.5 ms in a thread, 6.9 ms on the event loop, `make
+bench`). The API's estimate runs on the loop for the same reason; the long sizing jobs
+(sweep, population) stay in threads so the loop can answer between their GIL switches.
 """
 
 from __future__ import annotations
@@ -77,7 +83,7 @@ def result_context(estimate_request: EstimateRequest, result: PageResult) -> dic
 
 
 @router.get("/", response_class=HTMLResponse)
-def index(request: Request) -> Response:
+async def index(request: Request) -> Response:
     """Return the form, and the results when it was submitted."""
     form = forms.read(request.query_params)
     estimate_request, result = _solve(form) if form.submitted else (None, None)
@@ -121,7 +127,7 @@ def _download(request: Request) -> PageResult | Response:
 
 
 @router.get("/result.json")
-def result_json(request: Request) -> Response:
+async def result_json(request: Request) -> Response:
     """Return the form's result as the API's JSON, to save."""
     result = _download(request)
     if isinstance(result, Response):
@@ -134,7 +140,7 @@ def result_json(request: Request) -> Response:
 
 
 @router.get("/result.csv")
-def result_csv(request: Request) -> Response:
+async def result_csv(request: Request) -> Response:
     """Return the form's sampled rise as CSV, to save."""
     result = _download(request)
     if isinstance(result, Response):

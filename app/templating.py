@@ -3,10 +3,26 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Final
+from typing import Any, Final
 
 from fastapi.templating import Jinja2Templates
+from jinja2 import pass_context
+
+from app import widgets
 
 ROOT: Final = Path(__file__).resolve().parents[1]
 STATIC_DIR: Final = ROOT / "static"
 TEMPLATES: Final = Jinja2Templates(directory=ROOT / "templates")
+
+
+@pass_context
+def static_url(context: Any, path: str) -> str:
+    """Return the path of a file under ``/static``, behind any ``root_path`` of the app.
+
+    What ``url_for('static', path=...).path`` returns, without searching the routes on
+    every page (a tenth of a result page's time).
+    """
+    return f"{context['request'].scope.get('root_path', '')}/static/{path}"
+
+
+TEMPLATES.env.globals.update(static_url=static_url, number=widgets.number, radios=widgets.radios)

@@ -214,9 +214,9 @@ def centre_of_mass(chain: Chain, q: FloatArray) -> FloatArray:
     _, nu = chain.coupling
     phi = tilts(q)
     total = chain.total_mass[..., None]
-    nu_n = nu[..., None, :]
-    x = np.sum(nu_n * np.sin(phi), axis=-1) / total
-    z = np.sum(nu_n * np.cos(phi), axis=-1) / total
+    weights = nu[..., :, None]  # (..., 3, 1): the sum over the links as one product
+    x = (np.sin(phi) @ weights)[..., 0] / total
+    z = (np.cos(phi) @ weights)[..., 0] / total
     return np.stack([x, z], axis=-1)
 
 

@@ -51,36 +51,46 @@ class SimplerModels:
     sip_difference_percent: float
 
 
-def tip(chain: Chain, phase: Phase, gravity: float = STANDARD_GRAVITY) -> tuple[FloatArray, FloatArray]:
-    """Return the TIP's ankle moment [N*m] and leg force [N] along ``phase``, each (n,)."""
+def tip(
+    chain: Chain, phase: Phase, gravity: float = STANDARD_GRAVITY, com: FloatArray | None = None
+) -> tuple[FloatArray, FloatArray]:
+    """Return the TIP's ankle moment [N*m] and leg force [N] along ``phase``, each (n,).
+
+    ``com`` is the chain's centre of mass along the phase, if already known.
+    """
     mass = float(chain.total_mass)
-    c = centre_of_mass(chain, phase.samples.q)
+    c = centre_of_mass(chain, phase.samples.q) if com is None else com
     accel = phase.floor / mass - np.array([0.0, gravity])
     x, z = c[:, 0], c[:, 1]
     moment = mass * gravity * x + mass * (x * accel[:, 1] - z * accel[:, 0])
-    leg = np.sum(phase.floor * c, axis=1) / np.linalg.norm(c, axis=1)
+    leg = np.sum(phase.floor * c, axis=1) / np.hypot(c[:, 0], c[:, 1])
     return np.asarray(moment), np.asarray(leg)
 
 
-def single_pendulum(chain: Chain, phase: Phase, gravity: float = STANDARD_GRAVITY) -> FloatArray:
+def single_pendulum(
+    chain: Chain, phase: Phase, gravity: float = STANDARD_GRAVITY, com: FloatArray | None = None
+) -> FloatArray:
     """Return the SIP's ankle moment along ``phase``. [N*m], (n,)
 
-    theta'' is taken by second-order finite differences on the phase's uniform grid.
+    theta'' is taken by second-order finite differences on the phase's uniform grid; ``com``
+    is the chain's centre of mass along the phase, if already known.
     """
     mass = float(chain.total_mass)
-    c = centre_of_mass(chain, phase.samples.q)
+    c = centre_of_mass(chain, phase.samples.q) if com is None else com
     theta = np.arctan2(c[:, 0], c[:, 1])
-    length = float(np.mean(np.linalg.norm(c, axis=1)))
+    length = float(np.mean(np.hypot(c[:, 0], c[:, 1])))
     t = phase.time_s
-    theta_dd = np.gradient(np.gradient(theta, t, edge_order=2), t, edge_order=2)
+    dt = float(t[-1] - t[0]) / (len(t) - 1)  # uniform: a scalar spacing is exact and cheaper
+    theta_dd = np.gradient(np.gradient(theta, dt, edge_order=2), dt, edge_order=2)
     return np.asarray(mass * gravity * length * np.sin(theta) - mass * length**2 * theta_dd)
 
 
 def compare(chain: Chain, phase2: Phase, gravity: float = STANDARD_GRAVITY) -> SimplerModels:
     """Return the simpler models' peaks beside the three-link ankle's, over ``phase2``."""
     three = float(np.max(np.abs(phase2.moment[:, 0])))
-    tip_moment, leg = tip(chain, phase2, gravity)
-    sip_moment = single_pendulum(chain, phase2, gravity)
+    com = centre_of_mass(chain, phase2.samples.q)
+    tip_moment, leg = tip(chain, phase2, gravity, com)
+    sip_moment = single_pendulum(chain, phase2, gravity, com)
     tip_peak, sip_peak = float(np.max(np.abs(tip_moment))), float(np.max(np.abs(sip_moment)))
     scale = three if three > 0 else 1.0
     return SimplerModels(

@@ -1,0 +1,60 @@
+"""The form's inputs as HTML, for the templates: ``number(...)`` and ``radios(...)``.
+
+They read ``form`` (``values`` and ``errors``, see :class:`app.forms.Form`) from the page's
+context and write the markup the stylesheet and the accessibility tests expect: a label,
+the input, a hint, and an error message tied to the input by ``aria-describedby``. They are
+Python rather than Jinja macros because a result page calls them some forty times and a
+macro call costs more than its text (a sixth of the page's time before).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from typing import Any
+
+from jinja2 import pass_context
+from markupsafe import Markup, escape
+
+
+def _described(name: str, message: str | None) -> str:
+    return f' aria-invalid="true" aria-describedby="{escape(name)}-error"' if message else ""
+
+
+def _error(name: str, message: str | None) -> str:
+    return f'<p class="error" id="{escape(name)}-error">{escape(message)}</p>' if message else ""
+
+
+@pass_context
+def number(
+    context: Any, name: str, label: str, unit: str = "", hint: str = "", placeholder: str = ""
+) -> Markup:
+    """Return a labelled text input for a number, with its hint and any error."""
+    form = context["form"]
+    message = form.errors.get(name)
+    n = escape(name)
+    unit_html = f' <span class="unit">[{escape(unit)}]</span>' if unit else ""
+    placeholder_html = f' placeholder="{escape(placeholder)}"' if placeholder else ""
+    hint_html = f'<p class="hint">{escape(hint)}</p>' if hint else ""
+    return Markup(  # nosec B704: every interpolated value is escaped above
+        f'<div class="field{" invalid" if message else ""}">\n'
+        f'    <label for="{n}">{escape(label)}{unit_html}</label>\n'
+        f'    <input type="text" inputmode="decimal" id="{n}" name="{n}" '
+        f'value="{escape(form.values.get(name, ""))}"{placeholder_html}{_described(name, message)}>'
+        f"{hint_html}\n    {_error(name, message)}\n  </div>"
+    )
+
+
+@pass_context
+def radios(context: Any, name: str, legend: str, options: Iterable[tuple[str, str]]) -> Markup:
+    """Return a fieldset of radio buttons, the chosen value checked, with any error."""
+    form = context["form"]
+    message, chosen, n = form.errors.get(name), form.values.get(name), escape(name)
+    buttons = "".join(
+        f'\n    <label class="option"><input type="radio" name="{n}" value="{escape(value)}"'
+        f"{' checked' if chosen == value else ''}> {escape(text)}</label>"
+        for value, text in options
+    )
+    return Markup(  # nosec B704: every interpolated value is escaped above
+        f'<fieldset class="choice{" invalid" if message else ""}"{_described(name, message)}>\n'
+        f"    <legend>{escape(legend)}</legend>{buttons}\n    {_error(name, message)}\n  </fieldset>"
+    )
