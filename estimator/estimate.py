@@ -684,18 +684,38 @@ class Profile:
 
 
 def profile(result: Estimate) -> Profile:
-    """Return the rise every PROFILE_STRIDE-th analysis instant; seat-off appears once, in phase 2."""
+    """Return the rise every PROFILE_STRIDE-th analysis instant; seat-off appears once, in phase 2.
+
+    A modelled rise is read from its unit rise at those instants alone (the same values as
+    :func:`estimator.rise.phases` there, without the whole grid); a recorded one from its phases.
+    """
     stride = PROFILE_STRIDE
-    p1, p2 = result.phases
-    keep1 = slice(0, len(p1.time_s) - 1, stride)
-    keep2 = slice(0, len(p2.time_s), stride)
-    m1 = np.where(np.array(LOADED[1]), p1.moment, np.nan)[keep1]
+
+    def keep(number: int, n: int) -> slice:
+        return slice(0, n - 1 if number == 1 else n, stride)  # seat-off once: in phase 2
+
+    sampled: list[tuple[FloatArray, FloatArray, FloatArray]] = []
+    if isinstance(result, RecordedEstimate):
+        for ph in result.phases:
+            k = keep(ph.number, len(ph.time_s))
+            sampled.append((ph.time_s[k], ph.samples.q[k], ph.moment[k]))
+    else:
+        sc = result.scenario
+        weight = sc.body_mass_kg * sc.gravity
+        for unit in sc.unit.phases:
+            k = keep(unit.number, len(unit.s))
+            _, _, duration = sc.endpoints(unit.number)
+            lam = sc.height_m / (sc.gravity * duration**2)
+            moment = weight * sc.height_m * (unit.gravity[k] + lam * unit.inertial[k])
+            sampled.append((sc.start_time_s(unit.number) + unit.s[k] * duration, unit.motion.q[k], moment))
+    (t1, q1, m1), (t2, q2, m2) = sampled
+    m1 = np.where(np.array(LOADED[1]), m1, np.nan)
     return Profile(
-        time_s=np.concatenate([p1.time_s[keep1], p2.time_s[keep2]]),
-        phase=np.concatenate([np.full(len(m1), 1.0), np.full(len(p2.time_s[keep2]), 2.0)]),
-        angles_deg=np.degrees(np.concatenate([p1.samples.q[keep1], p2.samples.q[keep2]])),
-        moment_nm=np.concatenate([m1, p2.moment[keep2]]),
-        cop_m=np.concatenate([np.full(len(m1), np.nan), result.balance.cop_m]),
+        time_s=np.concatenate([t1, t2]),
+        phase=np.concatenate([np.full(len(t1), 1.0), np.full(len(t2), 2.0)]),
+        angles_deg=np.degrees(np.concatenate([q1, q2])),
+        moment_nm=np.concatenate([m1, m2]),
+        cop_m=np.concatenate([np.full(len(t1), np.nan), result.balance.cop_m]),
     )
 
 

@@ -17,16 +17,28 @@ Both take the three links' centre of mass (x forward, z up from the ankle) from 
 joint motion as the three-link model; the three-link moment adds what the point mass
 leaves out: the segments' rotation about their own centres and their relative motion.
 Only phase 2 counts: in phase 1 the seat carries part of the weight.
+
+On a modelled rise both scale like the three-link moments (module notes of
+:mod:`estimator.rise`): with c = H c^, F = M g (lambda f + m^ z), theta'' = theta^'' / T^2 and
+lambda = H / (g T^2),
+
+    M_tip / (M g H) = m^ x^ + lambda (x^ f_z - z^ f_x),
+    M_sip / (M g H) = m^ l^ sin(theta) - lambda m^ l^2 theta^'',
+    F_leg / (M g)   = m^ z^ / |c^| + lambda (f . c^) / |c^|,
+
+lines in lambda per grid instant, derived once per unit rise (:func:`unit_pendulums`) and
+evaluated per patient (:func:`compare_scaled`) with the same values as :func:`compare`.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
 from estimator.dynamics import STANDARD_GRAVITY, Chain, FloatArray, centre_of_mass
-from estimator.rise import Phase
+from estimator.rise import Phase, UnitRise
 
 
 @dataclass(frozen=True)
@@ -98,6 +110,73 @@ def compare(chain: Chain, phase2: Phase, gravity: float = STANDARD_GRAVITY) -> S
         tip_ankle_nm=tip_peak,
         sip_ankle_nm=sip_peak,
         tip_leg_force_n=float(np.max(leg)),
+        tip_difference_percent=100.0 * (tip_peak - three) / scale,
+        sip_difference_percent=100.0 * (sip_peak - three) / scale,
+    )
+
+
+@dataclass(frozen=True)
+class UnitPendulums:
+    """The simpler models over a unit rise's phase 2 as lines a + lambda b per grid instant.
+
+    Attributes
+    ----------
+    ankle, tip, sip : ndarray (2, n)
+        Rows a and b of the three-link ankle moment, the TIP and the SIP moment, per M g H. [-]
+    leg : ndarray (2, n)
+        Rows a and b of the TIP's leg force, per M g. [-]
+    """
+
+    ankle: FloatArray
+    tip: FloatArray
+    sip: FloatArray
+    leg: FloatArray
+
+
+@lru_cache(maxsize=64)
+def unit_pendulums(unit: UnitRise) -> UnitPendulums:
+    """Return the simpler models' lines over ``unit``'s phase 2 (cached; by identity)."""
+    ph = unit.phases[1]
+    mass = unit.link_mass
+    c = centre_of_mass(unit.chain, ph.motion.q)  # per H
+    x, z = c[:, 0], c[:, 1]
+    f = ph.momentum_rate
+    distance = np.hypot(x, z)
+    theta = np.arctan2(x, z)
+    ds = 1.0 / (len(ph.s) - 1)  # the grid is uniform
+    theta_ss = np.gradient(np.gradient(theta, ds, edge_order=2), ds, edge_order=2)
+    length = float(np.mean(distance))
+    return UnitPendulums(
+        ankle=np.stack([ph.gravity[:, 0], ph.inertial[:, 0]]),
+        tip=np.stack([mass * x, x * f[:, 1] - z * f[:, 0]]),
+        sip=np.stack([mass * length * np.sin(theta), -mass * length**2 * theta_ss]),
+        leg=np.stack([mass * z / distance, (f[:, 0] * x + f[:, 1] * z) / distance]),
+    )
+
+
+def compare_scaled(
+    unit: UnitRise,
+    mass_kg: float,
+    height_m: float,
+    phase2_duration_s: float,
+    gravity: float = STANDARD_GRAVITY,
+) -> SimplerModels:
+    """Return :func:`compare` for a patient whose rise is ``unit`` scaled, from its lines."""
+    lines = unit_pendulums(unit)
+    lam = height_m / (gravity * phase2_duration_s**2)
+    weight_height = mass_kg * gravity * height_m
+
+    def largest(rows: FloatArray) -> float:
+        return float(np.max(np.abs(rows[0] + lam * rows[1])))
+
+    three = weight_height * largest(lines.ankle)
+    tip_peak, sip_peak = weight_height * largest(lines.tip), weight_height * largest(lines.sip)
+    scale = three if three > 0 else 1.0
+    return SimplerModels(
+        three_link_ankle_nm=three,
+        tip_ankle_nm=tip_peak,
+        sip_ankle_nm=sip_peak,
+        tip_leg_force_n=mass_kg * gravity * float(np.max(lines.leg[0] + lam * lines.leg[1])),
         tip_difference_percent=100.0 * (tip_peak - three) / scale,
         sip_difference_percent=100.0 * (sip_peak - three) / scale,
     )

@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import pytest
 
 from estimator.dynamics import joint_moments
 from estimator.errors import InputError
-from estimator.estimate import Estimate, Request, SegmentValues, estimate, estimate_many
+from estimator.estimate import Estimate, Request, SegmentValues, estimate, estimate_many, profile
+from estimator.rise import PROFILE_STRIDE
 from tests.reference import newton_euler
 
 
@@ -58,3 +61,25 @@ def test_many_equals_one_at_a_time() -> None:
                 assert getattr(got.joints[name], key) == expected, (name, key)
         assert got.balance.cop_min_m == pytest.approx(alone.balance.cop_min_m, rel=1e-12)
         assert got.warnings == alone.warnings
+
+
+@pytest.mark.parametrize(
+    "patient",
+    [
+        {"body_mass_kg": 75.0, "height_m": 1.75, "sex": "male"},
+        {"body_mass_kg": 118.0, "height_m": 1.52, "sex": "female", "phase2_duration_s": 2.7},
+    ],
+)
+def test_profile_read_from_the_unit_rise_equals_the_phases_sampled(patient: dict[str, Any]) -> None:
+    # The profile scales the unit rise at its instants only; the phases scale the whole grid.
+    result = estimate(Request(**patient))
+    p = profile(result)
+    one, two = result.phases
+    k1, k2 = slice(0, len(one.time_s) - 1, PROFILE_STRIDE), slice(0, len(two.time_s), PROFILE_STRIDE)
+    np.testing.assert_array_equal(p.time_s, np.concatenate([one.time_s[k1], two.time_s[k2]]))
+    np.testing.assert_array_equal(
+        p.angles_deg, np.degrees(np.concatenate([one.samples.q[k1], two.samples.q[k2]]))
+    )
+    np.testing.assert_array_equal(p.moment_nm[len(one.time_s[k1]) :], two.moment[k2])
+    np.testing.assert_array_equal(p.moment_nm[: len(one.time_s[k1]), 2], one.moment[k1, 2])
+    assert np.isnan(p.moment_nm[: len(one.time_s[k1]), :2]).all()  # ankle and knee unloaded while seated

@@ -9,13 +9,15 @@ import pytest
 from fastapi.testclient import TestClient
 
 from app.main import app
+from app.schemas import EstimateRequest
+from app.service import to_domain
 from estimator.dynamics import Chain, floor_force, joint_moments
 from estimator.errors import InputError
 from estimator.estimate import Estimate, Request, estimate, estimate_recorded
 from estimator.export import to_mot
 from estimator.recorded import Recording, detect_seat_off, read_csv, read_mot, smooth
 from estimator.rise import JOINTS, Phase
-from estimator.simple_models import compare, single_pendulum, tip
+from estimator.simple_models import compare, compare_scaled, single_pendulum, tip
 from estimator.trajectory import Samples
 
 PATIENT = Request(75.0, 1.75, "male")
@@ -194,6 +196,32 @@ def test_simpler_models_beside_the_default_rise(modelled: Estimate) -> None:
     # The point-mass models leave out the segments' own rotation: a few per cent apart here.
     assert 0.5 < abs(models.tip_difference_percent) < 20.0
     assert models.tip_leg_force_n > 9.80665 * 70.0
+
+
+@pytest.mark.parametrize(
+    "request_",
+    [
+        {"patient": {"body_mass_kg": 75.0, "height_m": 1.75, "sex": "male"}},
+        {
+            "patient": {"body_mass_kg": 130.0, "height_m": 1.55, "sex": "female"},
+            "motion": {"phase2_duration_s": 3.1},
+        },
+        {
+            "patient": {"body_mass_kg": 60.0, "height_m": 1.9, "sex": "male", "anthropometry": "winter_2009"},
+            "segments": {"hat": {"mass_kg": 30.0}},
+            "motion": {"phase1_duration_s": 0.4, "phase2_duration_s": 0.6},
+        },
+    ],
+)
+def test_scaled_pendulums_equal_the_ones_over_the_patients_samples(request_: dict[str, object]) -> None:
+    # The lines in lambda of the unit rise, scaled, against the models over the patient's own
+    # phase 2 (a second finite difference on another spacing: 1e-9 is its rounding, not a fit).
+    result = estimate(to_domain(EstimateRequest.model_validate(request_)))
+    sc = result.scenario
+    sampled = compare(sc.chain, result.phases[1], sc.gravity)
+    scaled = compare_scaled(sc.unit, sc.body_mass_kg, sc.height_m, sc.phase2_duration_s, sc.gravity)
+    for name, value in vars(sampled).items():
+        assert getattr(scaled, name) == pytest.approx(value, rel=1e-9, abs=1e-9), name
 
 
 client = TestClient(app)
