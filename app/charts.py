@@ -18,8 +18,7 @@ from xml.sax.saxutils import escape  # nosec B406
 import numpy as np
 
 from app.schemas import EstimateResponse
-from app.service import profile_of
-from estimator.estimate import PostureGeometry
+from estimator.estimate import PostureGeometry, Profile
 
 JOINT_LABELS: Final = {"ankle": "Ankle", "knee": "Knee", "hip": "Hip"}
 
@@ -56,14 +55,62 @@ def _polyline(points: Sequence[tuple[float, float]], cls: str) -> str:
     return f'<polyline points="{" ".join(f"{_n(x)},{_n(y)}" for x, y in points)}" class="{cls}"/>'
 
 
-def _path_data(xs: np.ndarray, ys: np.ndarray) -> str:
-    """Return SVG path data through the points, one decimal (``_n``): ``M x,y L x,y ...``.
+def _tenths(values: np.ndarray) -> np.ndarray:
+    """Return ``values`` in tenths, rounded as ``"%.1f"`` rounds: half to even on the exact value.
 
-    One %-format over all points: a Python format call per number costs more than the rest
-    of the page's chart.
+    ``rint(10 v)`` rounds the product, which may be rounded itself; the product's error is
+    exact (10 v = 8 v + 2 v, and Sterbenz's lemma), so a product that lands exactly on a tie
+    is settled by the sign of that error. Elsewhere the product is on the same side of the
+    tie as the exact value and ``rint`` is right. (Valid for magnitudes well below 2**50.)
     """
-    flat = np.column_stack([xs, ys]).ravel().tolist()
-    return ("M%.1f,%.1f" + " L%.1f,%.1f" * (len(flat) // 2 - 1)) % tuple(flat)
+    product = values * 10.0
+    error = values * 2.0 - (product - values * 8.0)  # exact: 10 v - product
+    below = np.floor(product)
+    tie = (product - below == 0.5) & (error != 0.0)
+    return np.where(tie, below + (error > 0.0), np.rint(product))
+
+
+def _path_data(xs: np.ndarray, ys: np.ndarray) -> str:
+    """Return SVG path data through the points, one decimal (``_n``): ``M x,y L x,y ...``."""
+    return _paths_data([(xs, ys)])[0]
+
+
+def _paths_data(curves: list[tuple[np.ndarray, np.ndarray]]) -> list[str]:
+    """Return :func:`_path_data` of each curve, all written in one pass.
+
+    Character for character what ``"%.1f"`` writes, assembled from digit arrays: a Python
+    format call per number cost more than the rest of the page's chart (0.2 ms per curve of
+    257 points), and one pass for all curves saves the arrays' fixed costs. Curves with
+    negative or very large coordinates, or fewer than one point, take the format call.
+    """
+    flat = [np.column_stack([xs, ys]).ravel() for xs, ys in curves]
+    values = np.concatenate(flat)
+    if min(map(len, flat)) < 2 or np.signbit(values).any() or not (values < 1e7).all():
+        return [("M%.1f,%.1f" + " L%.1f,%.1f" * (len(v) // 2 - 1)) % tuple(v.tolist()) for v in flat]
+    starts = np.cumsum([0] + [len(v) for v in flat[:-1]])  # each curve's first number
+    tenths = _tenths(values)
+    whole = np.floor(tenths / 10.0)  # exact: integers below 2**53
+    tenth = tenths - 10.0 * whole
+    width = len(str(int(whole.max())))  # places of the longest whole part
+    chars = np.empty((len(values), width + 4), dtype=np.uint8)  # prefix (2), whole, point, tenth
+    used = np.ones(chars.shape, dtype=bool)
+    chars[:, 0], chars[:, 1] = ord(" "), ord("L")
+    chars[1::2, 1] = ord(",")  # every curve has an even count of numbers: x, y, x, y, ...
+    chars[starts, 1] = ord("M")
+    used[1::2, 0] = False
+    used[starts, 0] = False  # " L" before every point but a curve's first
+    above = np.floor(whole / 10.0 ** (width - 1))
+    for place in range(width):  # column by column: contiguous, without a remainder operation
+        power = 10.0 ** (width - 1 - place)
+        chars[:, 2 + place] = above + ord("0")
+        if power > 1.0:  # a leading zero is left out; the ones place always stays
+            used[:, 2 + place] = whole >= power
+            rest = np.floor(whole / (power / 10.0))
+            above = rest - 10.0 * np.floor(rest / 10.0)
+    chars[:, -2], chars[:, -1] = ord("."), tenth + ord("0")
+    text = chars[used].tobytes().decode("ascii")
+    ends = np.cumsum(used.sum(axis=1))[np.append(starts[1:], len(values)) - 1]  # each curve's last char
+    return [text[a:b] for a, b in zip(np.append(0, ends[:-1]).tolist(), ends.tolist(), strict=True)]
 
 
 def _frame(x: float, y: float, w: float, h: float) -> str:
@@ -85,17 +132,17 @@ def _open(width: float, height: float, key: str, title: str, desc: str) -> list[
     ]
 
 
-def moment_chart(response: EstimateResponse, leg_share: float, assist: float) -> str:
+def moment_chart(response: EstimateResponse, profile: Profile, leg_share: float, assist: float) -> str:
     """Return an SVG of each actuator's torque over the rise, with its rating and seat-off.
 
-    One panel per joint; torque is the joint moment times leg share and assist fraction
-    (what one actuator supplies), signed as physics.md; dashed lines mark plus and minus
-    the rated peak torque; a dotted line marks seat-off.
+    One panel per joint; torque is the joint moment of ``profile`` (the response's sampled
+    rise, as arrays) times leg share and assist fraction (what one actuator supplies),
+    signed as physics.md; dashed lines mark plus and minus the rated peak torque; a dotted
+    line marks seat-off.
     """
-    profile = profile_of(response)
     width, panel, left, right, top, gap = 640, 150, 64, 16, 12, 34
     height = top + 3 * (panel + gap)
-    t_end = profile.time_s[-1]
+    t_end = float(profile.time_s[-1])
     seat_off = response.model.phase1_duration_s
     factor = leg_share * assist
 
@@ -110,12 +157,13 @@ def moment_chart(response: EstimateResponse, leg_share: float, assist: float) ->
         "For ankle, knee and hip: torque one actuator supplies against time, with dashed lines at "
         "plus and minus the rated peak torque and a dotted line at seat-off.",
     )
+    curves: list[tuple[np.ndarray, np.ndarray]] = []
+    at: list[int] = []  # where each curve's path goes in parts
     for row, name in enumerate(("ankle", "knee", "hip")):
-        series = getattr(profile, f"{name}_moment_nm")
         rated = getattr(response.joints, name).rated_peak_torque_nm
-        moment = np.array(series, dtype=float)  # a missing sample (None) becomes NaN
-        known = ~np.isnan(moment)
-        times, torques = np.asarray(profile.time_s)[known], moment[known] * factor
+        moment = profile.moment_nm[:, row]
+        known = ~np.isnan(moment)  # NaN: not loaded then (ankle and knee in phase 1)
+        times, torques = profile.time_s[known], moment[known] * factor
         top_value, bottom_value = max(float(torques.max()), rated), min(float(torques.min()), -rated)
         pad = 0.08 * ((top_value - bottom_value) or 1.0)
         lo, hi = bottom_value - pad, top_value + pad
@@ -134,7 +182,9 @@ def moment_chart(response: EstimateResponse, leg_share: float, assist: float) ->
         parts.append(_line(x_of(seat_off), y0, x_of(seat_off), y0 + panel, "seatoff"))
         xs = left + (times / t_end) * (width - left - right)  # x_of and y_of, elementwise
         ys = y0 + panel - (torques - lo) / (hi - lo) * panel
-        parts.append(f'<path d="{_path_data(xs, ys)}" class="curve"/>')
+        curves.append((xs, ys))
+        parts.append("")  # the curve's path, written below with the others'
+        at.append(len(parts) - 1)
         parts.append(
             _text(left + 6, y0 + 15, f"{JOINT_LABELS[name]} [N·m]; rated ±{rated:.0f}", "panel-title")
         )
@@ -145,6 +195,8 @@ def moment_chart(response: EstimateResponse, leg_share: float, assist: float) ->
     for tick in _ticks(0.0, t_end, 6):
         parts.append(_text(x_of(tick), axis_y + 12, _label(tick), anchor="middle"))
     parts.append(_text((left + width - right) / 2, axis_y + 28, "time [s]", "axis", "middle"))
+    for index, data in zip(at, _paths_data(curves), strict=True):
+        parts[index] = f'<path d="{data}" class="curve"/>'
     parts.append("</svg>")
     return "\n".join(parts)
 

@@ -175,7 +175,7 @@ class Guard:
         finally:
             if self.access_log:
                 ACCESS_LOG.info(
-                    "%s %s %d %.1fms",
+                    "%s %s %d %.2fms",
                     scope.get("method", "-"),
                     scope.get("path", "-"),
                     status,

@@ -40,13 +40,16 @@ TABLE_NAMES: Final = {
 PLACEHOLDER_PATIENT: Final = {"body_mass_kg": 75.0, "height_m": 1.75, "sex": "male"}
 
 
-def _solve(form: forms.Form) -> tuple[EstimateRequest | None, PageResult | None]:
-    """Return the request and its result, or (request or None, None) with form errors set."""
+def _solve(form: forms.Form, downloads: bool = False) -> tuple[EstimateRequest | None, PageResult | None]:
+    """Return the request and its result, or (request or None, None) with form errors set.
+
+    ``downloads``: the response carries the sampled rise too (see :func:`app.service.page`).
+    """
     request = forms.to_request(form)
     if request is None:
         return None, None
     try:
-        return request, page(request)
+        return request, page(request, downloads)
     except InputError as exc:
         form.errors[forms.field_for(exc.field, form.values)] = exc.message
         return request, None
@@ -63,6 +66,42 @@ def _placeholders(request: EstimateRequest | None) -> dict[str, str]:
     return out
 
 
+#: The changes the "if the patient were different" table shows: key, label, step in the key's unit.
+WHAT_IF: Final = (
+    ("body_mass", "+10 kg body mass", 10.0),
+    ("height", "+5 cm height", 0.05),
+    ("shank.mass_kg", "+1 kg per shank", 1.0),
+    ("shank.length_m", "+1 cm shank length", 0.01),
+    ("thigh.mass_kg", "+1 kg per thigh", 1.0),
+    ("thigh.length_m", "+1 cm thigh length", 0.01),
+    ("hat.mass_kg", "+5 kg trunk", 5.0),
+    ("hat.com_from_hip_m", "trunk centre of mass 1 cm higher", 0.01),
+)
+
+
+def _what_if(
+    estimate_request: EstimateRequest, result: PageResult
+) -> list[tuple[str, str, list[tuple[str, str]]]]:
+    """Return the table's rows: per change, each joint's change of the rated peak torque, written."""
+    rating = estimate_request.rating
+    factor = rating.leg_share * rating.assist_fraction * rating.safety_factor
+    rows = []
+    for key, label, step in WHAT_IF:
+        changes = []
+        for joint in ("ankle", "knee", "hip"):
+            s = getattr(result.response.sensitivity, joint)
+            d = (
+                s.body_mass_nm_per_kg
+                if key == "body_mass"
+                else s.height_nm_per_m
+                if key == "height"
+                else s.segments[key]
+            )
+            changes.append((joint, f"{d * step * factor:+.1f}"))
+        rows.append((key, label, changes))
+    return rows
+
+
 def result_context(estimate_request: EstimateRequest, result: PageResult) -> dict[str, Any]:
     """Return what the results part of a page (``_results.html``) shows."""
     rating = estimate_request.rating
@@ -71,10 +110,13 @@ def result_context(estimate_request: EstimateRequest, result: PageResult) -> dic
         "result": result.response,
         "request_model": estimate_request,
         "governing": result.governing,
-        "moment_svg": charts.moment_chart(result.response, rating.leg_share, rating.assist_fraction),
+        "moment_svg": charts.moment_chart(
+            result.response, result.profile, rating.leg_share, rating.assist_fraction
+        ),
         "posture_svg": charts.posture_figure(
             result.postures, balance.heel_m, balance.toe_m, (balance.cop_min_m, balance.cop_max_m)
         ),
+        "what_if": _what_if(estimate_request, result),
         "table_names": TABLE_NAMES,
         "gravity": STANDARD_GRAVITY,
         "law_heights": HEIGHT_RANGE_M,
@@ -119,7 +161,7 @@ def _download(request: Request) -> PageResult | Response:
     form = forms.read(request.query_params)
     if not form.submitted:
         form.errors["mass"] = "Enter the body mass."
-    _, result = _solve(form) if form.submitted else (None, None)
+    _, result = _solve(form, downloads=True) if form.submitted else (None, None)
     if result is None:
         problem = invalid([FieldProblem(field=k, message=v) for k, v in form.errors.items()])
         return Response(problem.model_dump_json(), status_code=problem.status, media_type=MEDIA_TYPE)

@@ -29,6 +29,7 @@ from estimator.estimate import (
     Angles,
     Estimate,
     PostureGeometry,
+    Profile,
     RecordedEstimate,
     Request,
     SegmentValues,
@@ -46,6 +47,7 @@ from estimator.recorded import Recording
 from estimator.rise import JOINTS
 from estimator.sensitivity import PARAMETERS
 from estimator.simple_models import compare as compare_simpler
+from estimator.simple_models import compare_scaled
 
 #: Words for the sign of each joint's peak (physics.md: positive is the first).
 DIRECTIONS = {
@@ -246,7 +248,11 @@ def _sensitivity(result: Estimate) -> Document:
 
 
 def _simpler(result: Estimate) -> Document:
-    models = compare_simpler(result.scenario.chain, result.phases[1], result.scenario.gravity)
+    sc = result.scenario
+    if isinstance(result, RecordedEstimate):  # its own motion: the pendulums over its samples
+        models = compare_simpler(sc.chain, result.phases[1], sc.gravity)
+    else:  # a modelled rise: its unit rise's lines, scaled
+        models = compare_scaled(sc.unit, sc.body_mass_kg, sc.height_m, sc.phase2_duration_s, sc.gravity)
     return {
         "three_link_ankle_peak_nm": models.three_link_ankle_nm,
         "tip_ankle_peak_nm": models.tip_ankle_nm,
@@ -280,6 +286,7 @@ def page_recorded(
     law, r, sc = result.closed_form.law, result.request, result.scenario
     recorded = PageResult(
         response=respond(full, result, cross_check(result) if req.cross_check else None),
+        profile=profile(result),
         postures=posture_geometry(result),
         governing={
             j: law.governing(j, r.body_mass_kg, r.height_m, sc.phase1_duration_s, sc.phase2_duration_s)
@@ -443,7 +450,9 @@ class PageResult:
     Attributes
     ----------
     response : EstimateResponse
-        Exactly what ``POST /api/v1/estimate`` answers (with the profile).
+        Exactly what ``POST /api/v1/estimate`` answers (with the profile for the downloads).
+    profile : estimator.estimate.Profile
+        The sampled rise as arrays, for the pictures.
     postures : dict of str to PostureGeometry
         Seated, seat-off and standing at the patient's proportions.
     governing : dict of str to Governing
@@ -451,17 +460,23 @@ class PageResult:
     """
 
     response: EstimateResponse
+    profile: Profile
     postures: dict[str, PostureGeometry]
     governing: dict[str, Governing]
 
 
-def page(req: EstimateRequest) -> PageResult:
-    """Return the result page's content for a validated request (profile included)."""
-    full = req.model_copy(update={"include_profile": True, "include_simpler_models": True})
+def page(req: EstimateRequest, downloads: bool = False) -> PageResult:
+    """Return the result page's content for a validated request.
+
+    The pictures read the sampled rise as arrays (``profile``); only the downloads
+    (``downloads``) put it into the response as well, as the API's ``include_profile`` does.
+    """
+    full = req.model_copy(update={"include_profile": downloads, "include_simpler_models": True})
     result = estimate(to_domain(full))
     law, r = result.closed_form.law, result.request
     return PageResult(
         response=respond(full, result, cross_check(result) if req.cross_check else None),
+        profile=profile(result),
         postures=posture_geometry(result),
         governing={
             j: law.governing(j, r.body_mass_kg, r.height_m, r.phase1_duration_s, r.phase2_duration_s)

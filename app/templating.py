@@ -13,6 +13,8 @@ from app import widgets
 ROOT: Final = Path(__file__).resolve().parents[1]
 STATIC_DIR: Final = ROOT / "static"
 TEMPLATES: Final = Jinja2Templates(directory=ROOT / "templates")
+# Templates ship with the code: no file check on every page (a deployment restarts to update).
+TEMPLATES.env.auto_reload = False
 
 
 @pass_context

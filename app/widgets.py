@@ -10,18 +10,29 @@ macro call costs more than its text (a sixth of the page's time before).
 from __future__ import annotations
 
 from collections.abc import Iterable
+from functools import lru_cache
 from typing import Any
 
 from jinja2 import pass_context
 from markupsafe import Markup, escape
 
 
+@lru_cache(maxsize=512)
+def _text(words: str) -> str:
+    """Return the template's own words (names, labels, units, hints) escaped; cached.
+
+    Never a value typed by a technician or computed for a patient: those are escaped each
+    time and not kept.
+    """
+    return str(escape(words))
+
+
 def _described(name: str, message: str | None) -> str:
-    return f' aria-invalid="true" aria-describedby="{escape(name)}-error"' if message else ""
+    return f' aria-invalid="true" aria-describedby="{_text(name)}-error"' if message else ""
 
 
 def _error(name: str, message: str | None) -> str:
-    return f'<p class="error" id="{escape(name)}-error">{escape(message)}</p>' if message else ""
+    return f'<p class="error" id="{_text(name)}-error">{escape(message)}</p>' if message else ""
 
 
 @pass_context
@@ -31,13 +42,13 @@ def number(
     """Return a labelled text input for a number, with its hint and any error."""
     form = context["form"]
     message = form.errors.get(name)
-    n = escape(name)
-    unit_html = f' <span class="unit">[{escape(unit)}]</span>' if unit else ""
+    n = _text(name)
+    unit_html = f' <span class="unit">[{_text(unit)}]</span>' if unit else ""
     placeholder_html = f' placeholder="{escape(placeholder)}"' if placeholder else ""
-    hint_html = f'<p class="hint">{escape(hint)}</p>' if hint else ""
+    hint_html = f'<p class="hint">{_text(hint)}</p>' if hint else ""
     return Markup(  # nosec B704: every interpolated value is escaped above
         f'<div class="field{" invalid" if message else ""}">\n'
-        f'    <label for="{n}">{escape(label)}{unit_html}</label>\n'
+        f'    <label for="{n}">{_text(label)}{unit_html}</label>\n'
         f'    <input type="text" inputmode="decimal" id="{n}" name="{n}" '
         f'value="{escape(form.values.get(name, ""))}"{placeholder_html}{_described(name, message)}>'
         f"{hint_html}\n    {_error(name, message)}\n  </div>"
@@ -48,13 +59,13 @@ def number(
 def radios(context: Any, name: str, legend: str, options: Iterable[tuple[str, str]]) -> Markup:
     """Return a fieldset of radio buttons, the chosen value checked, with any error."""
     form = context["form"]
-    message, chosen, n = form.errors.get(name), form.values.get(name), escape(name)
+    message, chosen, n = form.errors.get(name), form.values.get(name), _text(name)
     buttons = "".join(
-        f'\n    <label class="option"><input type="radio" name="{n}" value="{escape(value)}"'
-        f"{' checked' if chosen == value else ''}> {escape(text)}</label>"
+        f'\n    <label class="option"><input type="radio" name="{n}" value="{_text(value)}"'
+        f"{' checked' if chosen == value else ''}> {_text(text)}</label>"
         for value, text in options
     )
     return Markup(  # nosec B704: every interpolated value is escaped above
         f'<fieldset class="choice{" invalid" if message else ""}"{_described(name, message)}>\n'
-        f"    <legend>{escape(legend)}</legend>{buttons}\n    {_error(name, message)}\n  </fieldset>"
+        f"    <legend>{_text(legend)}</legend>{buttons}\n    {_error(name, message)}\n  </fieldset>"
     )
