@@ -65,31 +65,45 @@ def throughput(seconds: float, connections: int, batch: int) -> None:
         stop(proc)
 
 
-def server_times(count: int = 60) -> None:
-    """The server's own median duration per route, from its access log."""
+def server_times(count: int = 100) -> None:
+    """The server's own median duration per route, from its access log.
+
+    The result page beside the default API estimate (the issue's figure), and beside the API
+    estimate of the same content (with the sampled profile and the simpler models the page
+    shows), which a page cannot do without.
+    """
     port = free_port()
     log = Path(tempfile.mkdtemp()) / "access.log"
     proc = start(port, log=log)
     page = "/?mass=75&height=175&sex=male&gear=100"
-    body = json.dumps({**DEFAULT, "rating": {"gear_ratio": 100.0}}).encode()
+    plain = {**DEFAULT, "rating": {"gear_ratio": 100.0}}
+    same = {**plain, "include_profile": True, "include_simpler_models": True}
+    found: dict[str, list[float]] = {}
     try:
         conn = http.client.HTTPConnection("127.0.0.1", port, timeout=30)
-        for _ in range(count):
-            conn.request("GET", page)
-            conn.getresponse().read()
-            conn.request("POST", "/api/v1/estimate", body=body, headers={"Content-Type": "application/json"})
-            conn.getresponse().read()
+        for label, document in (("page", None), ("default", plain), ("same content", same)):
+            before = len(log.read_text().splitlines())
+            for _ in range(count):
+                if document is None:
+                    conn.request("GET", page)
+                else:
+                    body = json.dumps(document).encode()
+                    conn.request(
+                        "POST", "/api/v1/estimate", body=body, headers={"Content-Type": "application/json"}
+                    )
+                conn.getresponse().read()
+            time.sleep(0.2)  # the log line is written after the answer
+            lines = log.read_text().splitlines()[before:]
+            found[label] = [
+                float(m.group(1)) for m in map(re.compile(r" 200 ([0-9.]+)ms$").search, lines) if m
+            ]
     finally:
         stop(proc)
-    found: dict[str, list[float]] = {"GET /": [], "POST /api/v1/estimate": []}
-    for line in log.read_text().splitlines():
-        m = re.search(r"access (GET /|POST /api/v1/estimate) 200 ([0-9.]+)ms", line)
-        if m:
-            found[m.group(1)].append(float(m.group(2)))
-    page_ms, api_ms = (statistics.median(found[k][5:]) for k in ("GET /", "POST /api/v1/estimate"))
+    page_ms, api_ms, same_ms = (statistics.median(found[k][10:]) for k in ("page", "default", "same content"))
     print(
-        f"server     result page with pictures {page_ms:.2f} ms, API estimate {api_ms:.2f} ms "
-        f"(ratio {page_ms / api_ms:.1f}; medians of the server's access log)"
+        f"server     result page with pictures {page_ms:.2f} ms, API estimate {api_ms:.2f} ms (ratio "
+        f"{page_ms / api_ms:.1f}); API estimate with the page's profile and simpler models "
+        f"{same_ms:.2f} ms (ratio {page_ms / same_ms:.1f}); medians of the server's access log"
     )
 
 

@@ -58,6 +58,9 @@ PROFILE_STRIDE: Final = 8
 #: The centre-of-pressure track's instants, and the grid instants between two of them.
 _TRACK: Final = slice(0, None, PROFILE_STRIDE)
 _WINDOW: Final = np.arange(-PROFILE_STRIDE, PROFILE_STRIDE + 1)
+_AROUND: Final = np.array([-1, 0, 1])
+#: Signs that make the minimum the largest of -x, the maximum the largest of x: (2, 1, 1).
+_MIN_MAX: Final = np.array([-1.0, 1.0])[:, None, None]
 #: Groups up to this size keep every patient's CoP track in their summary (1 MB at most).
 TRACK_MAX: Final = 1024
 #: Groups up to this size find their peaks by scanning the grid; larger ones query the envelopes.
@@ -128,6 +131,7 @@ class _Constants:
     column: NDArray[np.intp]
     phase_of_column: NDArray[np.intp]
     envelope: NDArray[np.intp]
+    envelope_column: NDArray[np.intp]
     around: NDArray[np.intp]
     a: FloatArray
     b: FloatArray
@@ -210,10 +214,11 @@ class UnitRise:
             return np.asarray(np.argmax(np.abs(a[None] + lam[:, None, :] * b[None]), axis=1))
         breaks, lines = self.envelopes
         k = self.constants
-        keys = k.envelope + (lam / (1.0 + lam))[:, k.envelope // 2]  # (p, 24)
+        lam_e = lam[:, k.envelope_column]  # (p, 24)
+        keys = k.envelope + lam_e / (1.0 + lam_e)
         line = lines[np.searchsorted(breaks, keys, side="right") + k.envelope]  # grid index per envelope
-        flat = line * k.columns + k.envelope // 2
-        value = k.a[flat] + lam[:, k.envelope // 2] * k.b[flat]  # signed; odd envelopes hold the minima
+        flat = line * k.columns + k.envelope_column
+        value = k.a[flat] + lam_e * k.b[flat]  # signed; odd envelopes hold the minima
         up, down = line[:, 0::2], line[:, 1::2]
         return np.asarray(np.where(value[:, 0::2] >= -value[:, 1::2], up, down))
 
@@ -230,6 +235,7 @@ class UnitRise:
             column=np.arange(columns),
             phase_of_column=np.repeat([0, 1], columns // 2),
             envelope=np.arange(2 * columns),
+            envelope_column=np.arange(2 * columns) // 2,
             around=np.array([-columns, 0, columns]),
             a=a.reshape(-1),
             b=b.reshape(-1),
@@ -759,9 +765,11 @@ def _cop_extremes_scanned(
     the same parabola, for less overhead than the two-step search.
     """
     full = _cop(group, rows, slice(None), pulls=False)  # (p, n)
-    mirrored = np.concatenate([full[:, 1:2], full, full[:, -2:-1]], axis=1)  # an end sees equal neighbours
-    at = np.array([full.argmin(axis=1), full.argmax(axis=1)]) + 1  # (2, p) in the mirrored grid
-    row = np.arange(len(full))
-    sign = np.array([[-1.0], [1.0]])  # the minimum as the largest of -x
-    _, vertex = parabola(*(sign * mirrored[row, at + d] for d in (-1, 0, 1)))
+    at = np.array([full.argmin(axis=1), full.argmax(axis=1)])[..., None] + _AROUND  # (2, p, 3)
+    # Reflected at the grid's ends (index -1 reads 1, n reads n - 2): an end sees equal
+    # neighbours, so the parabola leaves it where it is, exact.
+    last = full.shape[1] - 1
+    at = last - np.abs(last - np.abs(at))
+    y = _MIN_MAX * full[np.arange(len(full))[:, None], at]  # the minimum as the largest of -x
+    _, vertex = parabola(y[..., 0], y[..., 1], y[..., 2])
     return -vertex[0], vertex[1], np.asarray(pulls), full[:, _TRACK]
