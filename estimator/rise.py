@@ -700,23 +700,39 @@ def _cop(
     ``instants`` is a slice of the grid (the same for all) or an index array (p, m); NaN
     where the floor pulls, unless ``pulls`` is False (known to push throughout).
     """
+    if not pulls:
+        x, _ = _cop_where_pushing(group, rows, instants, known=True)
+        return x
+    x, pushing = _cop_where_pushing(group, rows, instants)
+    return np.asarray(np.where(pushing, x, np.nan))
+
+
+def _cop_where_pushing(
+    group: Group, rows: slice, instants: slice | NDArray[np.intp] = _TRACK, known: bool = False
+) -> tuple[FloatArray, NDArray[np.bool_]]:
+    """:func:`_cop` as values (meaningless where the floor pulls) and where the floor pushes.
+
+    ``known``: the floor pushes throughout (the mask is then all True, and not computed).
+    """
     c, d, e = group.unit.cop_track_lines if instants is _TRACK else group.unit.cop_lines[:3]
     height = group.height_m[rows][:, None]
     lam = height / (group.gravity * group.durations_s[rows][:, 1:] ** 2)  # (p, 1)
     every = slice(None) if instants is _TRACK else instants
     push = group.unit.link_mass + lam * e[every]  # F_z / (M g)
-    if not pulls:
-        return np.asarray(height * (c[every] + lam * d[every]) / push)
+    if known:
+        return np.asarray(height * (c[every] + lam * d[every]) / push), np.ones((), dtype=bool)
     pushing = push > 0.0
-    x = height * (c[every] + lam * d[every]) / np.where(pushing, push, 1.0)
-    return np.asarray(np.where(pushing, x, np.nan))
+    return np.asarray(height * (c[every] + lam * d[every]) / np.where(pushing, push, 1.0)), pushing
 
 
-def _cop_extremes(group: Group, rows: slice) -> tuple[FloatArray, FloatArray, NDArray[np.bool_], FloatArray]:
+def _cop_extremes(
+    group: Group, rows: slice
+) -> tuple[FloatArray, FloatArray, NDArray[np.bool_], FloatArray | None]:
     """Return the centre of pressure's extremes (refined), whether the floor pulls, and the track.
 
     The floor pulls when F_z / (M g) = m + lambda e(s) <= 0 anywhere on the grid: exactly
-    where m + lambda min(e) <= 0. Each extreme is found on :func:`cop_track`'s instants,
+    where m + lambda min(e) <= 0. The track is returned for groups up to TRACK_MAX (None
+    beyond, where it is not kept). Each extreme is found on :func:`cop_track`'s instants,
     then on the whole grid between the neighbouring track instants, and refined there by a
     parabola (where the floor pushes at the three instants around it).
     """
@@ -727,13 +743,18 @@ def _cop_extremes(group: Group, rows: slice) -> tuple[FloatArray, FloatArray, ND
     if len(lam) <= SCAN_MAX and not pulling:
         return _cop_extremes_scanned(group, rows, pulls)
     sign = np.array([[-1.0], [1.0]])  # the minimum as the largest of -x
-    track = _cop(group, rows, pulls=pulling)  # (p, m)
-    coarse = sign[:, :, None] * track[None]  # (2, p, m)
-    if pulling:  # NaN where the floor pulls: never an extreme, never refined across
-        coarse = np.where(np.isnan(coarse), -np.inf, coarse)
+    track: FloatArray | None
+    if pulling:  # where the floor pulls: never an extreme, never refined across
+        x, pushing = _cop_where_pushing(group, rows)  # (p, m)
+        lowest = np.where(pushing, x, np.inf).argmin(axis=-1)
+        highest = np.where(pushing, x, -np.inf).argmax(axis=-1)
+        track = np.where(pushing, x, np.nan) if len(lam) <= TRACK_MAX else None  # kept only then
+    else:
+        track = _cop(group, rows, pulls=False)
+        lowest, highest = track.argmin(axis=-1), track.argmax(axis=-1)
     n = GRID_POINTS
     middle = np.minimum(
-        np.maximum(coarse.argmax(axis=-1) * PROFILE_STRIDE, PROFILE_STRIDE), n - 1 - PROFILE_STRIDE
+        np.maximum(np.stack([lowest, highest]) * PROFILE_STRIDE, PROFILE_STRIDE), n - 1 - PROFILE_STRIDE
     )
     window = (middle[..., None] + _WINDOW).transpose(1, 0, 2).reshape(len(lam), -1)  # (p, 2 x (2 stride + 1))
     fine = sign[:, :, None] * _cop(group, rows, window, pulling).reshape(len(lam), 2, -1).transpose(1, 0, 2)

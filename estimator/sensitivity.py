@@ -138,7 +138,7 @@ def group_sensitivity(group: Group, summary: GroupSummary, postures_of: PostureR
     window = (governing * n + centre)[..., None] + _AROUND  # (p, 3 joints, 3 instants)
     lam = (height / group.gravity)[:, None] / group.durations_s[rows, governing] ** 2  # (p, 3)
     # The peak at +h minus the peak at -h, height first, per M g H: da + lambda db at the instant.
-    both = (memo.at(window) * weights[..., None]).sum(axis=2)  # (p, 3, 26): da then db
+    both = np.einsum("pjk,pjkc->pjc", weights, memo.at(window))  # (p, 3, 26): da then db
     pairs = both.shape[-1] // 2
     # |M| changes as M does, times the sign of the peak.
     scale = np.sign(peak[rows, governing, _JOINT]) * (mass * group.gravity * height)[:, None]  # (p, 3)
