@@ -40,10 +40,11 @@ bench: $(TEST_STAMP) $(WRK)
 	$(BIN)/python bench/load.py
 
 # Known vulnerabilities in the pinned versions. --strict fails when a package could not be
-# checked, so unreachable vulnerability data is never mistaken for a clean result.
+# checked, so unreachable vulnerability data is never mistaken for a clean result. The locks
+# pin every package, so they are audited as they are (no resolver run).
 audit: $(TEST_STAMP)
-	$(BIN)/pip-audit --strict --progress-spinner off -r requirements/run.lock
-	$(BIN)/pip-audit --strict --progress-spinner off -r requirements/test.lock
+	$(BIN)/pip-audit --strict --progress-spinner off --no-deps --disable-pip -r requirements/run.lock
+	$(BIN)/pip-audit --strict --progress-spinner off --no-deps --disable-pip -r requirements/test.lock
 
 $(CHROMIUM):
 	$(SUDO) apt-get update
