@@ -7,7 +7,7 @@ so the OpenAPI document shows it.
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Annotated, Final, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -26,11 +26,16 @@ class _Out(BaseModel):
 # ---------------------------------------------------------------------------- request
 
 
+#: The patients the contract accepts: sweeps and population ranges stay inside them too. [kg], [m]
+MASS_LIMITS_KG: Final = (10.0, 350.0)
+HEIGHT_LIMITS_M: Final = (0.8, 2.5)
+
+
 class Patient(_Strict):
     """Who is standing up."""
 
-    body_mass_kg: float = Field(ge=10.0, le=350.0, description="Body mass [kg].")
-    height_m: float = Field(ge=0.8, le=2.5, description="Standing height [m].")
+    body_mass_kg: float = Field(ge=MASS_LIMITS_KG[0], le=MASS_LIMITS_KG[1], description="Body mass [kg].")
+    height_m: float = Field(ge=HEIGHT_LIMITS_M[0], le=HEIGHT_LIMITS_M[1], description="Standing height [m].")
     sex: Sex = Field(description="Selects the sex-specific de Leva table.")
     anthropometry: Table = Field(
         default="de_leva_1996",

@@ -16,6 +16,7 @@ from pydantic import ValidationError
 
 from app import charts, forms
 from app.problems import FieldProblem
+from app.schemas import HEIGHT_LIMITS_M, MASS_LIMITS_KG
 from app.sizing import motor_check, motors_from_csv, population, sweep
 from app.sizing_schemas import (
     DutyCycleIn,
@@ -74,8 +75,8 @@ def sweep_page(request: Request) -> Response:
             SweepRequest(
                 request=estimate_request,
                 parameter="body_mass_kg",
-                min=max(10.0, MASS_SPAN[0] * mass),
-                max=min(350.0, MASS_SPAN[1] * mass),
+                min=max(MASS_LIMITS_KG[0], MASS_SPAN[0] * mass),
+                max=min(MASS_LIMITS_KG[1], MASS_SPAN[1] * mass),
                 points=21,
             )
         )
@@ -83,8 +84,8 @@ def sweep_page(request: Request) -> Response:
             SweepRequest(
                 request=estimate_request,
                 parameter="height_m",
-                min=max(0.8, HEIGHT_SPAN[0] * height),
-                max=min(2.5, HEIGHT_SPAN[1] * height),
+                min=max(HEIGHT_LIMITS_M[0], HEIGHT_SPAN[0] * height),
+                max=min(HEIGHT_LIMITS_M[1], HEIGHT_SPAN[1] * height),
                 points=21,
             )
         )

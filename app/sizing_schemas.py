@@ -2,15 +2,15 @@
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Final, Literal
 
 from pydantic import Field, field_validator, model_validator
 
-from app.schemas import EstimateRequest, RatingIn, Sex, Table, _Out, _Strict
+from app.schemas import HEIGHT_LIMITS_M, MASS_LIMITS_KG, EstimateRequest, RatingIn, Sex, Table, _Out, _Strict
 
 Joint = Literal["ankle", "knee", "hip"]
 #: A sweep stays inside the patient limits of the contract.
-SWEEP_LIMITS = {"body_mass_kg": (10.0, 350.0), "height_m": (0.8, 2.5)}
+SWEEP_LIMITS: Final = {"body_mass_kg": MASS_LIMITS_KG, "height_m": HEIGHT_LIMITS_M}
 
 
 class SweepRequest(_Strict):
@@ -98,8 +98,12 @@ class PopulationRequest(_Strict):
         }
     }
 
-    body_mass_kg: Range = Field(description="Body masses to cover [kg], within 10-350.")
-    height_m: Range = Field(description="Heights to cover [m], within 0.8-2.5.")
+    body_mass_kg: Range = Field(
+        description=f"Body masses to cover [kg], within {MASS_LIMITS_KG[0]:g}-{MASS_LIMITS_KG[1]:g}."
+    )
+    height_m: Range = Field(
+        description=f"Heights to cover [m], within {HEIGHT_LIMITS_M[0]:g}-{HEIGHT_LIMITS_M[1]:g}."
+    )
     sexes: list[Sex] = Field(default_factory=_both_sexes, min_length=1, description="Sexes.")
     anthropometry: Table = Field(default="de_leva_1996", description="Segment table.")
     motion: Pace = Field(default_factory=Pace, description="The pace, unless paces is given.")
@@ -119,15 +123,17 @@ class PopulationRequest(_Strict):
     @field_validator("body_mass_kg")
     @classmethod
     def _masses(cls, value: Range) -> Range:
-        if not (value.min >= 10.0 and value.max <= 350.0):
-            raise ValueError("body masses must lie within 10-350 kg")
+        lo, hi = MASS_LIMITS_KG
+        if not (value.min >= lo and value.max <= hi):
+            raise ValueError(f"body masses must lie within {lo:g}-{hi:g} kg")
         return value
 
     @field_validator("height_m")
     @classmethod
     def _heights(cls, value: Range) -> Range:
-        if not (value.min >= 0.8 and value.max <= 2.5):
-            raise ValueError("heights must lie within 0.8-2.5 m")
+        lo, hi = HEIGHT_LIMITS_M
+        if not (value.min >= lo and value.max <= hi):
+            raise ValueError(f"heights must lie within {lo:g}-{hi:g} m")
         return value
 
 
