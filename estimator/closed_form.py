@@ -74,13 +74,6 @@ class Envelope:
     slopes: tuple[float, ...]
     instants: tuple[float, ...]
 
-    def __call__(self, lam: FloatArray | float) -> FloatArray:
-        """Return F at ``lam`` (any shape). [-]"""
-        lam_arr = np.asarray(lam, dtype=float)
-        a = np.asarray(self.intercepts)
-        b = np.asarray(self.slopes)
-        return np.asarray(np.max(a + b * lam_arr[..., None], axis=-1))
-
     def text(self, variable: str) -> str:
         """Return the envelope as ``max(a + b*L, ...)`` in ``variable``."""
         terms = [
@@ -164,23 +157,6 @@ class Law:
     """
 
     envelopes: dict[str, dict[int, Envelope]]
-
-    def peak_nm(
-        self,
-        joint: str,
-        body_mass_kg: float,
-        height_m: float,
-        phase1_duration_s: float,
-        phase2_duration_s: float,
-        gravity: float = STANDARD_GRAVITY,
-    ) -> float:
-        """Return the law's peak |moment| of ``joint`` over the rise, both legs. [N*m]"""
-        durations = {1: phase1_duration_s, 2: phase2_duration_s}
-        scale = body_mass_kg * gravity * height_m
-        return max(
-            scale * float(env(height_m / (gravity * durations[phase] ** 2)))
-            for phase, env in self.envelopes[joint].items()
-        )
 
     def peaks(
         self,

@@ -212,6 +212,17 @@ class Estimate:
         return phases(self.scenario)
 
 
+def _proportions(request: Request, body: Body) -> Body:
+    """Return the unit body of ``request``'s patient, whose resolved body is ``body``.
+
+    Table patients share the table's exact proportions (and so one cached unit rise);
+    overrides give a patient proportions of their own.
+    """
+    if not request.segments:
+        return table_unit(request.anthropometry, request.sex)
+    return resize(body, 1.0 / request.body_mass_kg, 1.0 / request.height_m)
+
+
 def resolve_body(request: Request) -> Body:
     """Return the table body with the request's overrides applied.
 
@@ -323,13 +334,7 @@ def scenario_of(request: Request) -> Scenario:
     """
     body = resolve_body(request)
     mass, height = request.body_mass_kg, request.height_m
-    # Table patients share the table's exact proportions (and so one cached unit rise);
-    # overrides give a patient proportions of their own.
-    unit = (
-        table_unit(request.anthropometry, request.sex)
-        if not request.segments
-        else resize(body, 1.0 / mass, 1.0 / height)
-    )
+    unit = _proportions(request, body)
     seated, seat_off, standing = resolve_postures(request, unit)
     return Scenario(
         body=body,
@@ -419,7 +424,7 @@ def _kind(request: Request) -> tuple[_Kind, Body | None]:
     if not request.segments:
         return _table_kind(request.anthropometry, request.sex, _rules(request)), None
     body = resolve_body(request)
-    unit_body = resize(body, 1.0 / request.body_mass_kg, 1.0 / request.height_m)
+    unit_body = _proportions(request, body)
     unit = unit_rise(unit_body, *resolve_postures(request, unit_body))
     return _Kind(unit, _law(request), _rule_for(*_rules(request))), body
 
@@ -818,11 +823,7 @@ def estimate_recorded(
     """
     body = resolve_body(request)
     mass, height = request.body_mass_kg, request.height_m
-    unit = (
-        table_unit(request.anthropometry, request.sex)
-        if not request.segments
-        else resize(body, 1.0 / mass, 1.0 / height)
-    )
+    unit = _proportions(request, body)
     motion = smooth(recording, cutoff_hz)
     detected = seat_off_time_s is None
     seat_off = detect_seat_off(motion) if seat_off_time_s is None else float(seat_off_time_s)

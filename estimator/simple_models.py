@@ -104,12 +104,17 @@ def compare(chain: Chain, phase2: Phase, gravity: float = STANDARD_GRAVITY) -> S
     tip_moment, leg = tip(chain, phase2, gravity, com)
     sip_moment = single_pendulum(chain, phase2, gravity, com)
     tip_peak, sip_peak = float(np.max(np.abs(tip_moment))), float(np.max(np.abs(sip_moment)))
+    return _beside(three, tip_peak, sip_peak, float(np.max(leg)))
+
+
+def _beside(three: float, tip_peak: float, sip_peak: float, leg_force: float) -> SimplerModels:
+    """Return the peaks as :class:`SimplerModels`, each pendulum against the three links."""
     scale = three if three > 0 else 1.0
     return SimplerModels(
         three_link_ankle_nm=three,
         tip_ankle_nm=tip_peak,
         sip_ankle_nm=sip_peak,
-        tip_leg_force_n=float(np.max(leg)),
+        tip_leg_force_n=leg_force,
         tip_difference_percent=100.0 * (tip_peak - three) / scale,
         sip_difference_percent=100.0 * (sip_peak - three) / scale,
     )
@@ -169,14 +174,9 @@ def compare_scaled(
     def largest(rows: FloatArray) -> float:
         return float(np.max(np.abs(rows[0] + lam * rows[1])))
 
-    three = weight_height * largest(lines.ankle)
-    tip_peak, sip_peak = weight_height * largest(lines.tip), weight_height * largest(lines.sip)
-    scale = three if three > 0 else 1.0
-    return SimplerModels(
-        three_link_ankle_nm=three,
-        tip_ankle_nm=tip_peak,
-        sip_ankle_nm=sip_peak,
-        tip_leg_force_n=mass_kg * gravity * float(np.max(lines.leg[0] + lam * lines.leg[1])),
-        tip_difference_percent=100.0 * (tip_peak - three) / scale,
-        sip_difference_percent=100.0 * (sip_peak - three) / scale,
+    return _beside(
+        weight_height * largest(lines.ankle),
+        weight_height * largest(lines.tip),
+        weight_height * largest(lines.sip),
+        mass_kg * gravity * float(np.max(lines.leg[0] + lam * lines.leg[1])),
     )
