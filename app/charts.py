@@ -70,13 +70,8 @@ def _tenths(values: np.ndarray) -> np.ndarray:
     return np.where(tie, below + (error > 0.0), np.rint(product))
 
 
-def _path_data(xs: np.ndarray, ys: np.ndarray) -> str:
-    """Return SVG path data through the points, one decimal (``_n``): ``M x,y L x,y ...``."""
-    return _paths_data([(xs, ys)])[0]
-
-
 def _paths_data(curves: list[tuple[np.ndarray, np.ndarray]]) -> list[str]:
-    """Return :func:`_path_data` of each curve, all written in one pass.
+    """Return each curve's SVG path data, one decimal (``_n``): ``M x,y L x,y ...``, in one pass.
 
     Character for character what ``"%.1f"`` writes, assembled from digit arrays: a Python
     format call per number cost more than the rest of the page's chart (0.2 ms per curve of

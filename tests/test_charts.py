@@ -5,7 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from app.charts import _path_data, _paths_data
+from app.charts import _paths_data
+
+
+def _path_data(xs: np.ndarray, ys: np.ndarray) -> str:
+    return _paths_data([(xs, ys)])[0]
 
 
 def _formatted(xs: np.ndarray, ys: np.ndarray) -> str:
