@@ -483,7 +483,6 @@ def estimate_group(
         sensitivity=group_sensitivity(group, summary, kind.rule),
         law_peak_nm=law_peaks,
         law_error=(np.abs(law_peaks - peaks) / scale).max(axis=1),
-        ratings=rated(peaks, summary.rms_nm, summary.peak_speed_deg_s, summary.peak_power_w, rating),
     )
 
 
@@ -507,9 +506,6 @@ class GroupEstimate:
         The law's peaks. [N*m]
     law_error : ndarray (p,)
         Largest |law - dynamics| / dynamics over the joints. [-]
-    ratings : tuple of ndarray (p, 3) or None
-        The :class:`JointRating` fields in order, per patient and joint (motor-side None
-        without a gearbox).
     """
 
     group: Group
@@ -519,9 +515,18 @@ class GroupEstimate:
     sensitivity: GroupSensitivity
     law_peak_nm: FloatArray
     law_error: FloatArray
-    ratings: tuple[
-        FloatArray, FloatArray, FloatArray, FloatArray | None, FloatArray | None, FloatArray | None
-    ]
+
+    @cached_property
+    def ratings(
+        self,
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray | None, FloatArray | None, FloatArray | None]:
+        """The :class:`JointRating` fields in order, per patient and joint, (p, 3) each.
+
+        Motor-side fields are None without a gearbox. Computed on first use: one patient's
+        estimate rates its own floats instead (:meth:`estimate`).
+        """
+        s = self.summary
+        return rated(s.peak_nm, s.rms_nm, s.peak_speed_deg_s, s.peak_power_w, self.rating)
 
     def estimate(self, k: int, request: Request, body: Body | None = None) -> Estimate:
         """Return patient ``k``'s full estimate (``request`` theirs, ``body`` theirs if resolved)."""

@@ -26,6 +26,7 @@ magnitude (:func:`grid_peaks`), on a 1025-point grid per phase: within 5e-9 of a
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, fields
 from functools import cached_property, lru_cache
 from typing import Any, Final
@@ -63,6 +64,8 @@ _AROUND: Final = np.array([-1, 0, 1])
 _MIN_MAX: Final = np.array([-1.0, 1.0])[:, None, None]
 #: Groups up to this size keep every patient's CoP track in their summary (1 MB at most).
 TRACK_MAX: Final = 1024
+#: The phase of each column of :attr:`UnitRise.lines`.
+_PHASE_OF_COLUMN: Final = (0,) * 6 + (1,) * 6
 #: Groups up to this size find their peaks by scanning the grid; larger ones query the envelopes.
 SCAN_MAX: Final = 8
 
@@ -427,7 +430,7 @@ def parabola(y0: FloatArray, y1: FloatArray, y2: FloatArray) -> tuple[FloatArray
     half_difference = 0.5 * (y0 - y2)
     curvature = y0 + y2 - (y1 + y1)
     peaked = curvature < 0.0
-    offset = (half_difference / np.where(peaked, curvature, -np.inf)).clip(-1.0, 1.0)
+    offset = np.minimum(np.maximum(half_difference / np.where(peaked, curvature, -np.inf), -1.0), 1.0)
     return offset, y1 - 0.5 * half_difference * offset
 
 
@@ -596,7 +599,7 @@ class GroupSummary:
     floor_pulls: NDArray[np.bool_]
     cop_track_m: FloatArray | None = None
 
-    @property
+    @cached_property
     def peak_nm(self) -> FloatArray:
         """Largest |moment| over the phases each joint is loaded in. [N*m], (p, 3)"""
         return np.asarray((np.abs(self.phase_peak) * _LOADED).max(axis=1))
@@ -650,6 +653,8 @@ def summarise(group: Group) -> GroupSummary:
 
 
 def _summarise(group: Group, rows: slice) -> GroupSummary:
+    if len(group.height_m[rows]) == 1:
+        return _summarise_one(group, rows.start)
     unit = group.unit
     k = unit.constants
     durations = group.durations_s[rows]  # (p, 2)
@@ -681,6 +686,72 @@ def _summarise(group: Group, rows: slice) -> GroupSummary:
         cop_max_m=cop_max,
         floor_pulls=pulls,
         cop_track_m=track if len(height) <= TRACK_MAX else None,
+    )
+
+
+def _summarise_one(group: Group, patient: int) -> GroupSummary:
+    """:func:`_summarise` of a group of one, bit for bit the same figures.
+
+    The grid is searched by the same array calls (and the centre of pressure's whole grid
+    scanned, as :func:`_cop_extremes_scanned` does); what follows works on a dozen values,
+    where a numpy call costs more than its arithmetic, so it is done on floats.
+    """
+    unit = group.unit
+    k = unit.constants
+    g = group.gravity
+    rows = slice(patient, patient + 1)
+    mass, height = group.mass_kg[patient].item(), group.height_m[patient].item()
+    t = group.durations_s[patient].tolist()
+    lam2 = [height / (g * d * d) for d in t]
+    lam = np.array([lam2[p] for p in _PHASE_OF_COLUMN])
+    index = unit.largest(lam[None])[0]
+    at = ((index + 1) * k.columns + k.column)[:, None] + k.around  # (12, 3) into the mirrored lines
+    y = k.a_mirrored[at] + lam[:, None] * k.b_mirrored[at]
+    triples = np.abs(y)
+    pulls = unit.link_mass + height / (g * (t[1] * t[1])) * unit.cop_lines[3] <= 0.0
+    if pulls:  # the two-step search that steps around the pulling instants
+        cop_min, cop_max, _, track = _cop_extremes(group, rows)
+    else:  # the track's extremes refined by the same parabola as the moments
+        track = _cop(group, rows, slice(None), pulls=False)
+        full = track[0]
+        last = len(full) - 1
+        around = [
+            [last - abs(last - abs(i + step)) for step in (-1, 0, 1)] for i in (full.argmin(), full.argmax())
+        ]
+        triples = np.concatenate([triples, _MIN_MAX[:, 0] * full[around]])
+        track = track[:, _TRACK]
+    offset, vertex = parabola(triples[:, 0], triples[:, 1], triples[:, 2])
+    i, x, v, sign = index.tolist(), offset.tolist(), vertex.tolist(), np.sign(y[:, 1]).tolist()
+    if not pulls:
+        cop_min, cop_max = np.array([-v[12]]), np.array([v[13]])
+    wh = mass * g * height
+    squares, speed = k.squares.tolist(), k.speed.tolist()
+    # Columns are (phase, kind, joint): moment at 6 p + j, power at 6 p + 3 + j.
+    moment = [[6 * p + j for j in range(3)] for p in range(2)]
+    rms, fastest, strongest = [], [], []
+    for j in range(3):
+        square = [
+            (wh * wh * t[p])
+            * (squares[p][0][j] + lam2[p] * (2.0 * squares[p][1][j] + lam2[p] * squares[p][2][j]))
+            for p in range(2)
+        ]
+        loaded = [float(LOADED[1][j]), float(LOADED[2][j])]
+        rms.append(
+            math.sqrt((square[0] * loaded[0] + square[1] * loaded[1]) / (t[0] * loaded[0] + t[1] * loaded[1]))
+        )
+        fastest.append(max(speed[0][j] / t[0], speed[1][j] / t[1]))
+        strongest.append(max(wh * v[6 * p + 3 + j] / t[p] * loaded[p] for p in range(2)))
+    return GroupSummary(
+        phase_peak=np.array([[[wh * sign[c] * v[c] for c in row] for row in moment]]),
+        phase_peak_s=np.array([[[(i[c] + x[c]) / (k.n - 1) for c in row] for row in moment]]),
+        phase_peak_index=np.array([[[i[c] for c in row] for row in moment]]),
+        rms_nm=np.array([rms]),
+        peak_speed_deg_s=np.array([fastest]),
+        peak_power_w=np.array([strongest]),
+        cop_min_m=cop_min,
+        cop_max_m=cop_max,
+        floor_pulls=np.array([pulls]),
+        cop_track_m=track,
     )
 
 

@@ -85,6 +85,8 @@ _JOINT: Final = np.arange(3)
 _AROUND: Final = np.array([-1, 0, 1])
 #: Quadratic interpolation weights of the values at -1, 0, 1 as polynomials in x: rows x^0, x^1, x^2.
 _LAGRANGE: Final = np.array([[0.0, 1.0, 0.0], [-0.5, 0.0, 0.5], [0.5, -1.0, 0.5]])
+#: _LAGRANGE by weight: (x^0, x^1, x^2) coefficients of each instant's weight.
+_LAGRANGE_COLUMNS: Final = tuple(zip(*_LAGRANGE.tolist(), strict=True))
 #: Index of phase 2, which alone loads the ankle and knee.
 _LOADED_PHASE2: Final = 1
 
@@ -122,6 +124,8 @@ def group_sensitivity(group: Group, summary: GroupSummary, postures_of: PostureR
     """
     h = RELATIVE_STEP
     memo = _memo(group.unit, postures_of)
+    if len(group.mass_kg) == 1:
+        return _sensitivity_of_one(group, summary, memo)
     n = memo.grid
     mass, height = group.mass_kg, group.height_m
     rows = np.arange(len(mass))[:, None]
@@ -150,6 +154,47 @@ def group_sensitivity(group: Group, summary: GroupSummary, postures_of: PostureR
         body_mass_nm_per_kg=summary.peak_nm / mass[:, None],
         height_nm_per_m=change[..., 0] / (2.0 * h * height[:, None]),
         segments=segments,
+    )
+
+
+def _sensitivity_of_one(group: Group, summary: GroupSummary, memo: _Memo) -> GroupSensitivity:
+    """:func:`group_sensitivity` of a group of one, bit for bit the same, on floats.
+
+    The memo's differences are read and interpolated by the same array calls; the rest is
+    a few dozen values, where a numpy call costs more than its arithmetic.
+    """
+    h, n, g = RELATIVE_STEP, memo.grid, group.gravity
+    mass, height = group.mass_kg[0].item(), group.height_m[0].item()
+    t = group.durations_s[0].tolist()
+    peak, index, s = (
+        a[0].tolist() for a in (summary.phase_peak, summary.phase_peak_index, summary.phase_peak_s)
+    )
+    # Ankle and knee are loaded in phase 2 only; the hip's larger phase sets its peak.
+    governing = [_LOADED_PHASE2, _LOADED_PHASE2, int(abs(peak[1][2]) > abs(peak[0][2]))]
+    weights, window = [], []
+    for j, ph in enumerate(governing):
+        centre = min(max(index[ph][j], 1), n - 2)
+        x = s[ph][j] * (n - 1) - centre
+        weights.append([c0 + x * (c1 + x * c2) for c0, c1, c2 in _LAGRANGE_COLUMNS])
+        window.append([ph * n + centre + step for step in (-1, 0, 1)])
+    both = np.einsum("pjk,pjkc->pjc", np.array([weights]), memo.at(np.array([window])))[0].tolist()
+    pairs = len(both[0]) // 2
+    wh = mass * g * height
+    change = []
+    for j, ph in enumerate(governing):
+        lam = (height / g) / (t[ph] * t[ph])
+        scale = ((peak[ph][j] > 0.0) - (peak[ph][j] < 0.0)) * wh
+        da, db = both[j][:pairs], both[j][pairs:]
+        change.append([scale * (a + lam * b) for a, b in zip(da, db, strict=True)])
+    # numpy's power, as the group's (it may round unlike Python's by an ulp).
+    value = (
+        memo.values_or_one * group.mass_kg[:, None] ** _MASS_POWER * group.height_m[:, None] ** _HEIGHT_POWER
+    )
+    per_unit = [given / (2.0 * h * v) for given, v in zip(memo.given_list, value[0].tolist(), strict=True)]
+    return GroupSensitivity(
+        body_mass_nm_per_kg=summary.peak_nm / group.mass_kg[:, None],
+        height_nm_per_m=np.array([[c[0] / (2.0 * h * height) for c in change]]),
+        segments=np.array([[[d * f for d, f in zip(c[1:], per_unit, strict=True)] for c in change]]),
     )
 
 
@@ -201,6 +246,7 @@ class _Memo:
         values = np.array([getattr(unit.segment(segment), name) for segment, name in PARAMETERS])
         self.given = (values > 0).astype(float)
         self.values_or_one = np.where(values > 0, values, 1.0)
+        self.given_list = self.given.tolist()
         self.grid = GRID_POINTS
         # (key, joint, da of each parameter then db of each): parameters contiguous to gather
         self.table = np.empty((2 * self.grid, 3, len(bodies)))

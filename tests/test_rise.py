@@ -2,11 +2,23 @@
 
 from __future__ import annotations
 
+from dataclasses import fields
+
 import numpy as np
 import pytest
 
 from estimator.dynamics import joint_moments
-from estimator.estimate import Estimate, Request, estimate, estimate_table_patients, scenario_of
+from estimator.estimate import (
+    Estimate,
+    GroupEstimate,
+    Request,
+    SegmentValues,
+    _kind,
+    estimate,
+    estimate_group,
+    estimate_table_patients,
+    scenario_of,
+)
 from estimator.rise import Scenario, upper_envelope
 
 
@@ -139,6 +151,44 @@ def test_many_patients_together_equal_each_alone() -> None:
         assert got.closed_form.peak_nm == pytest.approx(alone.closed_form.peak_nm, rel=1e-12)
         for part, derivative in alone.sensitivity.segments.items():
             np.testing.assert_allclose(got.sensitivity.segments[part], derivative, rtol=1e-9, atol=1e-9)
+
+
+@pytest.mark.parametrize(
+    ("request_", "pulls"),
+    [
+        (Request(75.0, 1.75, "male"), False),  # table proportions: the envelopes' look-up
+        (Request(80.0, 1.8, "male", phase1_duration_s=0.3, phase2_duration_s=0.2), True),
+        (Request(66.0, 1.7, "female", segments={"thigh": SegmentValues(mass_kg=9.0)}), False),  # grid scan
+    ],
+)
+def test_one_patient_alone_is_bit_for_bit_the_group_path(request_: Request, pulls: bool) -> None:
+    # A group of one is summarised, differentiated and put into the law on floats; the same
+    # patient twice goes through the array path. Every figure must be equal, not close.
+    kind, _ = _kind(request_)
+    durations = [request_.phase1_duration_s, request_.phase2_duration_s]
+
+    def group(p: int) -> GroupEstimate:
+        size = np.full(p, 1.0)
+        return estimate_group(
+            kind,
+            request_.rating,
+            request_.body_mass_kg * size,
+            request_.height_m * size,
+            np.array([durations] * p),
+        )
+
+    one, two = group(1), group(2)
+    assert bool(one.summary.floor_pulls[0]) is pulls
+    for f in fields(one.summary):
+        np.testing.assert_array_equal(
+            getattr(one.summary, f.name)[0], getattr(two.summary, f.name)[0], f.name
+        )
+    for f in fields(one.sensitivity):
+        np.testing.assert_array_equal(
+            getattr(one.sensitivity, f.name)[0], getattr(two.sensitivity, f.name)[0]
+        )
+    np.testing.assert_array_equal(one.law_peak_nm[0], two.law_peak_nm[0])
+    np.testing.assert_array_equal(one.law_error[0], two.law_error[0])
 
 
 @pytest.mark.parametrize("duration", [0.3, 0.6, 0.8, 1.3, 4.0])
