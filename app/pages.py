@@ -19,7 +19,7 @@ from typing import Any, Final
 from fastapi import APIRouter, Request, Response
 from fastapi.responses import HTMLResponse
 
-from app import charts, forms
+from app import charts, forms, tables
 from app.downloads import attachment, profile_csv
 from app.problems import MEDIA_TYPE, FieldProblem, invalid
 from app.schemas import EstimateRequest, Patient
@@ -81,8 +81,8 @@ WHAT_IF: Final = (
 
 def _what_if(
     estimate_request: EstimateRequest, result: PageResult
-) -> list[tuple[str, str, list[tuple[str, str]]]]:
-    """Return the table's rows: per change, each joint's change of the rated peak torque, written."""
+) -> list[tuple[str, str, list[tuple[str, float]]]]:
+    """Return the table's rows: per change, each joint's change of the rated peak torque. [N*m]"""
     rating = estimate_request.rating
     factor = rating.leg_share * rating.assist_fraction * rating.safety_factor
     rows = []
@@ -97,7 +97,7 @@ def _what_if(
                 if key == "height"
                 else s.segments[key]
             )
-            changes.append((joint, f"{d * step * factor:+.1f}"))
+            changes.append((joint, d * step * factor))
         rows.append((key, label, changes))
     return rows
 
@@ -116,7 +116,9 @@ def result_context(estimate_request: EstimateRequest, result: PageResult) -> dic
         "posture_svg": charts.posture_figure(
             result.postures, balance.heel_m, balance.toe_m, (balance.cop_min_m, balance.cop_max_m)
         ),
-        "what_if": _what_if(estimate_request, result),
+        "rating_rows": tables.ratings_rows(result.response, bool(rating.gear_ratio)),
+        "need_rows": tables.needs_rows(result.response, estimate_request.patient.body_mass_kg),
+        "what_if_rows": tables.what_if_rows(_what_if(estimate_request, result)),
         "table_names": TABLE_NAMES,
         "gravity": STANDARD_GRAVITY,
         "law_heights": HEIGHT_RANGE_M,
