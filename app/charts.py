@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from operator import itemgetter
 from typing import Final
 
 # Escapes text into SVG; parses nothing.
@@ -70,42 +71,35 @@ def _tenths(values: np.ndarray) -> np.ndarray:
     return np.where(tie, below + (error > 0.0), np.rint(product))
 
 
+#: ``"%.1f"`` of every tenth below 1000 (the page's coordinates) as a path writes it: an x as
+#: " Lx," then a y as "y", x at [0, 10000), y at [10000, 20000).
+_PATH_TOKENS: Final = tuple(f" L{i // 10}.{i % 10}," for i in range(10_000)) + tuple(
+    f"{i // 10}.{i % 10}" for i in range(10_000)
+)
+
+
 def _paths_data(curves: list[tuple[np.ndarray, np.ndarray]]) -> list[str]:
     """Return each curve's SVG path data, one decimal (``_n``): ``M x,y L x,y ...``, in one pass.
 
-    Character for character what ``"%.1f"`` writes, assembled from digit arrays: a Python
-    format call per number cost more than the rest of the page's chart (0.2 ms per curve of
-    257 points), and one pass for all curves saves the arrays' fixed costs. Curves with
-    negative or very large coordinates, or fewer than one point, take the format call.
+    Character for character what ``"%.1f"`` writes: each coordinate rounded to tenths as
+    the format call rounds (:func:`_tenths`) and its text looked up in
+    :data:`_PATH_TOKENS`. A format call per number cost more than the rest of the page's
+    chart (0.2 ms per curve of 257 points). Curves with negative coordinates (or -0.0),
+    coordinates of 1000 or more, or no point take the format call.
     """
     flat = [np.column_stack([xs, ys]).ravel() for xs, ys in curves]
     values = np.concatenate(flat)
-    if min(map(len, flat)) < 2 or np.signbit(values).any() or not (values < 1e7).all():
-        return [("M%.1f,%.1f" + " L%.1f,%.1f" * (len(v) // 2 - 1)) % tuple(v.tolist()) for v in flat]
-    starts = np.cumsum([0] + [len(v) for v in flat[:-1]])  # each curve's first number
     tenths = _tenths(values)
-    whole = np.floor(tenths / 10.0)  # exact: integers below 2**53
-    tenth = tenths - 10.0 * whole
-    width = len(str(int(whole.max())))  # places of the longest whole part
-    chars = np.empty((len(values), width + 4), dtype=np.uint8)  # prefix (2), whole, point, tenth
-    used = np.ones(chars.shape, dtype=bool)
-    chars[:, 0], chars[:, 1] = ord(" "), ord("L")
-    chars[1::2, 1] = ord(",")  # every curve has an even count of numbers: x, y, x, y, ...
-    chars[starts, 1] = ord("M")
-    used[1::2, 0] = False
-    used[starts, 0] = False  # " L" before every point but a curve's first
-    above = np.floor(whole / 10.0 ** (width - 1))
-    for place in range(width):  # column by column: contiguous, without a remainder operation
-        power = 10.0 ** (width - 1 - place)
-        chars[:, 2 + place] = above + ord("0")
-        if power > 1.0:  # a leading zero is left out; the ones place always stays
-            used[:, 2 + place] = whole >= power
-            rest = np.floor(whole / (power / 10.0))
-            above = rest - 10.0 * np.floor(rest / 10.0)
-    chars[:, -2], chars[:, -1] = ord("."), tenth + ord("0")
-    text = chars[used].tobytes().decode("ascii")
-    ends = np.cumsum(used.sum(axis=1))[np.append(starts[1:], len(values)) - 1]  # each curve's last char
-    return [text[a:b] for a, b in zip(np.append(0, ends[:-1]).tolist(), ends.tolist(), strict=True)]
+    if min(map(len, flat)) < 2 or np.signbit(values).any() or not (tenths < 10_000).all():
+        return [("M%.1f,%.1f" + " L%.1f,%.1f" * (len(v) // 2 - 1)) % tuple(v.tolist()) for v in flat]
+    keys = tenths.astype(np.intp)
+    keys[1::2] += 10_000  # every curve has an even count of numbers: x, y, x, y, ...
+    tokens = itemgetter(*keys.tolist())(_PATH_TOKENS)
+    out, start = [], 0
+    for v in flat:
+        out.append("M" + "".join(tokens[start : start + len(v)])[2:])  # the first " L" is the move "M"
+        start += len(v)
+    return out
 
 
 def _frame(x: float, y: float, w: float, h: float) -> str:

@@ -119,6 +119,13 @@ def result_context(estimate_request: EstimateRequest, result: PageResult) -> dic
         "rating_rows": tables.ratings_rows(result.response, bool(rating.gear_ratio)),
         "need_rows": tables.needs_rows(result.response, estimate_request.patient.body_mass_kg),
         "what_if_rows": tables.what_if_rows(_what_if(estimate_request, result)),
+        "equation_items": tables.equation_items(
+            result.governing,
+            result.response,
+            estimate_request.patient.body_mass_kg,
+            estimate_request.patient.height_m,
+            STANDARD_GRAVITY,
+        ),
         "table_names": TABLE_NAMES,
         "gravity": STANDARD_GRAVITY,
         "law_heights": HEIGHT_RANGE_M,

@@ -1,8 +1,8 @@
-"""The result page's three number tables as HTML rows: ratings, needs and "what if".
+"""The result page's number tables as HTML rows (ratings, needs, "what if") and its equations.
 
 Written here rather than in ``_results.html`` for the same reason as :mod:`app.widgets`:
-each cell of a template costs an escape call and an attribute look-up, which for these
-tables (some 150 cells) took a fifth of a result page's time, while the numbers
+each value in a template costs an escape call and an attribute look-up, which for these
+tables and the equations (some 200 values) took a fifth of a result page's time, while the numbers
 themselves need no escaping once formatted. What is not a number (the muscles' name, a
 change's key and label) is escaped here. The markup is character for character what the
 template wrote (a test compares the tables with the API's numbers through their
@@ -11,13 +11,16 @@ template wrote (a test compares the tables with the API's numbers through their
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 
 from markupsafe import Markup, escape
 
 from app.schemas import EstimateResponse
+from estimator.closed_form import Governing
 
 JOINTS = ("ankle", "knee", "hip")
+#: The equations' multiplication and minus signs.
+_TIMES, _MINUS = "\u00d7", "\u2212"
 
 
 def _td(field: str, text: str, big: bool = False) -> str:
@@ -84,3 +87,29 @@ def what_if_rows(changes: Sequence[tuple[str, str, Sequence[tuple[str, float]]]]
         )
         rows.append("</tr>")
     return Markup("".join(rows))  # nosec B704: numbers and escaped words only
+
+
+def equation_items(
+    governing: Mapping[str, Governing],
+    response: EstimateResponse,
+    body_mass_kg: float,
+    height_m: float,
+    gravity: float,
+) -> Markup:
+    """Return the equations' list items: per joint, its governing line with this patient's numbers."""
+    m, h = body_mass_kg, height_m
+    items = []
+    for name in JOINTS:
+        gl = governing[name]
+        t = response.model.phase1_duration_s if gl.phase == 1 else response.model.phase2_duration_s
+        items.append(
+            f'\n      <li data-joint="{name}"><strong>{name.capitalize()}</strong> '
+            f"(phase {gl.phase}, line {gl.line + 1}):"
+            f"\n        L = {h:.4g} / ({gravity} {_TIMES} {t:.4g}²) = {gl.lam:.5f};"
+            f"\n        {m:.4g} {_TIMES} {gravity} {_TIMES} {h:.4g} {_TIMES} ({gl.intercept} "
+            f"{_MINUS if gl.slope < 0 else '+'} {abs(gl.slope)} {_TIMES} {gl.lam:.5f})"
+            "\n        = "
+            f'<span class="num" data-field="closed_form_peak_moment_nm">{gl.peak_nm:.1f} N·m</span>'
+            f"\n        (inverse dynamics {getattr(response.joints, name).peak_moment_nm:.1f} N·m).</li>"
+        )
+    return Markup("".join(items))  # nosec B704: numbers and the joints' own names only

@@ -27,4 +27,6 @@ def static_url(context: Any, path: str) -> str:
     return f"{context['request'].scope.get('root_path', '')}/static/{path}"
 
 
-TEMPLATES.env.globals.update(static_url=static_url, number=widgets.number, radios=widgets.radios)
+TEMPLATES.env.globals.update(
+    static_url=static_url, number=widgets.number, numbers=widgets.numbers, radios=widgets.radios
+)

@@ -1,4 +1,4 @@
-"""The form's inputs as HTML, for the templates: ``number(...)`` and ``radios(...)``.
+"""The form's inputs as HTML, for the templates: ``number(...)``, ``numbers(...)`` and ``radios(...)``.
 
 They read ``form`` (``values`` and ``errors``, see :class:`app.forms.Form`) from the page's
 context and write the markup the stylesheet and the accessibility tests expect: a label,
@@ -9,7 +9,7 @@ macro call costs more than its text (a sixth of the page's time before).
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from functools import lru_cache
 from typing import Any
 
@@ -41,7 +41,7 @@ def number(
 ) -> Markup:
     """Return a labelled text input for a number, with its hint and any error."""
     form = context["form"]
-    message = form.errors.get(name)
+    message, value = form.errors.get(name), form.values.get(name)
     n = _text(name)
     unit_html = f' <span class="unit">[{_text(unit)}]</span>' if unit else ""
     placeholder_html = f' placeholder="{escape(placeholder)}"' if placeholder else ""
@@ -50,9 +50,20 @@ def number(
         f'<div class="field{" invalid" if message else ""}">\n'
         f'    <label for="{n}">{_text(label)}{unit_html}</label>\n'
         f'    <input type="text" inputmode="decimal" id="{n}" name="{n}" '
-        f'value="{escape(form.values.get(name, ""))}"{placeholder_html}{_described(name, message)}>'
+        f'value="{escape(value) if value else ""}"{placeholder_html}{_described(name, message)}>'
         f"{hint_html}\n    {_error(name, message)}\n  </div>"
     )
+
+
+@pass_context
+def numbers(context: Any, fields: Iterable[Any], placeholders: Mapping[str, str] | None = None) -> Markup:
+    """Return :func:`number` of each field (``name``, ``label``, ``unit``), one per line.
+
+    A grid of them in one call: the template's loop of calls cost a call and an escape each.
+    """
+    shown = placeholders or {}
+    lines = (number(context, f.name, f.label, f.unit, placeholder=shown.get(f.name, "")) for f in fields)
+    return Markup("".join(f"\n      {line}" for line in lines))  # nosec B704: number() escapes every value
 
 
 @pass_context

@@ -18,7 +18,7 @@ def _formatted(xs: np.ndarray, ys: np.ndarray) -> str:
 
 
 @pytest.mark.parametrize("seed", range(20))
-def test_path_text_from_digits_equals_the_format_call(seed: int) -> None:
+def test_path_text_equals_the_format_call(seed: int) -> None:
     rng = np.random.default_rng(seed)
     n = int(rng.integers(1, 400))
     scale = 10.0 ** rng.uniform(-2, 5.9)
@@ -37,7 +37,7 @@ def test_ties_round_as_the_format_call_does() -> None:
     assert _path_data(xs, ys) == _formatted(xs, ys)
 
 
-def test_places_of_the_whole_part() -> None:
+def test_coordinates_either_side_of_1000() -> None:
     xs = np.array([0.0, 9.96, 10.0, 99.9, 100.0, 999.0, 1000.0, 99999.9, 100000.0, 999999.9])
     ys = xs[::-1].copy()
     assert _path_data(xs, ys) == _formatted(xs, ys)
