@@ -133,7 +133,6 @@ class _Constants:
     columns: int
     column: NDArray[np.intp]
     phase_of_column: NDArray[np.intp]
-    envelope: NDArray[np.intp]
     envelope_column: NDArray[np.intp]
     around: NDArray[np.intp]
     a: FloatArray
@@ -189,37 +188,52 @@ class UnitRise:
         return np.concatenate(intercepts, axis=1), np.concatenate(slopes, axis=1)
 
     @cached_property
-    def envelopes(self) -> tuple[FloatArray, NDArray[np.intp]]:
+    def envelopes(self) -> tuple[tuple[FloatArray, NDArray[np.intp]], tuple[FloatArray, NDArray[np.intp]]]:
         """The upper envelopes of every column's lines and of their negatives, for look-ups.
 
-        Envelope h (column h // 2; negated lines for odd h) has its breaks mapped from
-        lambda in [0, inf) to h + lambda / (1 + lambda) in [h, h + 1), so one sorted array
-        holds them all; returns (breaks, lines) with the lines of envelope h following its
-        breaks' positions shifted by h (:meth:`largest`).
+        Per phase, the breaks (in lambda) of the envelopes of its six columns, and of their
+        negatives, merged into one sorted array, and for each stretch between two merged
+        breaks the grid index of every one of those twelve envelopes' lines there: (breaks
+        (m,), lines (m + 1, 12)), row 0 below the first break. Envelope 2 c is column c's
+        lines, 2 c + 1 their negatives (:meth:`largest`). All of a phase's columns share its
+        lambda, so one search per phase finds all twelve.
         """
         a, b = self.lines
-        breaks, lines = [], []
-        for h in range(2 * a.shape[1]):
-            sign = 1.0 - 2.0 * (h % 2)
-            kept, at = upper_envelope(sign * a[:, h // 2], sign * b[:, h // 2])
-            breaks.append(h + at / (1.0 + at))
-            lines.append(kept)
-        return np.concatenate(breaks), np.concatenate(lines)
+        k = self.constants
+        out = []
+        for phase in (0, 1):
+            envelopes = [
+                upper_envelope(sign * a[:, c], sign * b[:, c])
+                for c in np.flatnonzero(k.phase_of_column == phase).tolist()
+                for sign in (1.0, -1.0)
+            ]
+            merged = np.unique(np.concatenate([at for _, at in envelopes]))
+            below = np.concatenate([[-np.inf], merged])  # a lambda in each stretch: its lower end
+            lines = np.stack(
+                [kept[np.searchsorted(at, below, side="right")] for kept, at in envelopes], axis=1
+            )
+            out.append((merged, lines))
+        return out[0], out[1]
 
     def largest(self, lam: FloatArray) -> NDArray[np.intp]:
-        """Return the grid index of each column's largest |signal| at ``lam`` (p, 12), (p, 12).
+        """Return the grid index of each column's largest |signal| at per-phase ``lam`` (p, 2), (p, 12).
 
         Small groups scan the grid unless the envelopes are built; larger ones build them
         (once) and look each index up in O(log n). Both give the grid's own maximum.
         """
         a, b = self.lines
-        if len(lam) <= SCAN_MAX and "envelopes" not in self.__dict__:
-            return np.asarray(np.argmax(np.abs(a[None] + lam[:, None, :] * b[None]), axis=1))
-        breaks, lines = self.envelopes
         k = self.constants
-        lam_e = lam[:, k.envelope_column]  # (p, 24)
-        keys = k.envelope + lam_e / (1.0 + lam_e)
-        line = lines[np.searchsorted(breaks, keys, side="right") + k.envelope]  # grid index per envelope
+        lam_c = lam[:, k.phase_of_column]  # (p, 12)
+        if len(lam) <= SCAN_MAX and "envelopes" not in self.__dict__:
+            return np.asarray(np.argmax(np.abs(a[None] + lam_c[:, None, :] * b[None]), axis=1))
+        line = np.concatenate(
+            [
+                lines[np.searchsorted(breaks, lam[:, phase], side="right")]
+                for phase, (breaks, lines) in enumerate(self.envelopes)
+            ],
+            axis=1,
+        )  # (p, 24): the grid index of every envelope's line
+        lam_e = lam_c[:, k.envelope_column]
         flat = line * k.columns + k.envelope_column
         value = k.a[flat] + lam_e * k.b[flat]  # signed; odd envelopes hold the minima
         up, down = line[:, 0::2], line[:, 1::2]
@@ -237,7 +251,6 @@ class UnitRise:
             columns=columns,
             column=np.arange(columns),
             phase_of_column=np.repeat([0, 1], columns // 2),
-            envelope=np.arange(2 * columns),
             envelope_column=np.arange(2 * columns) // 2,
             around=np.array([-columns, 0, columns]),
             a=a.reshape(-1),
@@ -661,7 +674,7 @@ def _summarise(group: Group, rows: slice) -> GroupSummary:
     height = group.height_m[rows]
     lam2 = height[:, None] / (group.gravity * durations * durations)  # (p, 2)
     lam = lam2[:, k.phase_of_column]  # (p, 12), the columns of unit.lines
-    index = unit.largest(lam)
+    index = unit.largest(lam2)
     at = ((index + 1) * k.columns + k.column)[..., None] + k.around  # (p, 12, 3) into the mirrored lines
     y = k.a_mirrored[at] + lam[..., None] * k.b_mirrored[at]  # the signal at and around each grid maximum
     mag = np.abs(y)
@@ -704,7 +717,7 @@ def _summarise_one(group: Group, patient: int) -> GroupSummary:
     t = group.durations_s[patient].tolist()
     lam2 = [height / (g * d * d) for d in t]
     lam = np.array([lam2[p] for p in _PHASE_OF_COLUMN])
-    index = unit.largest(lam[None])[0]
+    index = unit.largest(np.array([lam2]))[0]
     at = ((index + 1) * k.columns + k.column)[:, None] + k.around  # (12, 3) into the mirrored lines
     y = k.a_mirrored[at] + lam[:, None] * k.b_mirrored[at]
     triples = np.abs(y)

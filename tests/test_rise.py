@@ -116,8 +116,8 @@ def test_envelope_look_up_finds_the_grid_maximum(sex: str) -> None:
     # range far wider than the closed-form envelope.
     unit = scenario_of(Request(75.0, 1.75, sex)).unit
     a, b = unit.lines
-    lam = np.exp(np.random.default_rng(5).uniform(np.log(1e-4), np.log(100.0), size=(3000, a.shape[1])))
-    scan = np.abs(a[None] + lam[:, None, :] * b[None])
+    lam = np.exp(np.random.default_rng(5).uniform(np.log(1e-4), np.log(100.0), size=(3000, 2)))  # per phase
+    scan = np.abs(a[None] + lam[:, unit.constants.phase_of_column][:, None, :] * b[None])
     got = unit.largest(lam)
     assert unit.envelopes is not None
     columns = np.arange(a.shape[1])
