@@ -1,11 +1,12 @@
 """HTTP figures of a server started like `make run`, measured with wrk (`make bench`).
 
 - /api/v1/estimate (default patient, no profile) beside /healthz: the same server, the same
-  number of connections, one run after the other; the ratio is the issue's figure. Also at
+  number of connections, in alternating turns; the ratio is the issue's figure. Also at
   a single connection, where no two requests can share an estimator call.
 - a batch of 100 patients per request, in patients per second beside single requests;
 - the result page with its pictures beside the API estimate, in the server's own time
-  (medians of its access log, which holds method, path, status and duration only);
+  (medians of its access log, which holds method, path, status and duration only), the
+  requests taking turns;
 - cold start: `make run` (installed) to the first answered request.
 
 Figures, not assertions: these machines are shared and noisy; compare ratios of one run.
@@ -46,12 +47,19 @@ def throughput(seconds: float, connections: int, batch: int) -> None:
         os.environ["BODY_FILE"] = single
         wrk(f"{base}/api/v1/estimate", 2, connections, POST)  # warm
         for c in (connections, 1):
-            health = requests_per_second(wrk(f"{base}/healthz", seconds, c))
-            os.environ["BODY_FILE"] = single
-            est = requests_per_second(wrk(f"{base}/api/v1/estimate", seconds, c, POST))
+            # Two turns each, alternating, so a drift of the machine's speed touches both alike.
+            rates: dict[str, list[float]] = {"health": [], "estimate": []}
+            for _ in range(2):
+                rates["health"].append(requests_per_second(wrk(f"{base}/healthz", seconds / 2, c)))
+                os.environ["BODY_FILE"] = single
+                rates["estimate"].append(
+                    requests_per_second(wrk(f"{base}/api/v1/estimate", seconds / 2, c, POST))
+                )
+            health, est = (statistics.mean(rates[k]) for k in ("health", "estimate"))
             print(
                 f"http       {c:2d} connections: /healthz {health:6.0f} requests/s, /api/v1/estimate "
-                f"{est:6.0f} requests/s (ratio {est / health:.2f})"
+                f"{est:6.0f} requests/s (ratio {est / health:.2f}; two alternating turns of "
+                f"{seconds / 2:g} s each)"
             )
             if c == connections:
                 single_rate = est
@@ -70,7 +78,8 @@ def server_times(count: int = 100) -> None:
 
     The result page beside the default API estimate (the issue's figure), and beside the API
     estimate of the same content (with the sampled profile and the simpler models the page
-    shows), which a page cannot do without.
+    shows), which a page cannot do without. The three requests take turns, so a drift of the
+    machine's speed touches all three alike.
     """
     port = free_port()
     log = Path(tempfile.mkdtemp()) / "access.log"
@@ -78,12 +87,12 @@ def server_times(count: int = 100) -> None:
     page = "/?mass=75&height=175&sex=male&gear=100"
     plain = {**DEFAULT, "rating": {"gear_ratio": 100.0}}
     same = {**plain, "include_profile": True, "include_simpler_models": True}
-    found: dict[str, list[float]] = {}
+    labels = ("page", "default", "same content")
     try:
         conn = http.client.HTTPConnection("127.0.0.1", port, timeout=30)
-        for label, document in (("page", None), ("default", plain), ("same content", same)):
-            before = len(log.read_text().splitlines())
-            for _ in range(count):
+        before = len(log.read_text().splitlines())
+        for _ in range(count):
+            for document in (None, plain, same):
                 if document is None:
                     conn.request("GET", page)
                 else:
@@ -92,18 +101,18 @@ def server_times(count: int = 100) -> None:
                         "POST", "/api/v1/estimate", body=body, headers={"Content-Type": "application/json"}
                     )
                 conn.getresponse().read()
-            time.sleep(0.2)  # the log line is written after the answer
-            lines = log.read_text().splitlines()[before:]
-            found[label] = [
-                float(m.group(1)) for m in map(re.compile(r" 200 ([0-9.]+)ms$").search, lines) if m
-            ]
+        time.sleep(0.2)  # the log line is written after the answer
+        lines = log.read_text().splitlines()[before:]
     finally:
         stop(proc)
-    page_ms, api_ms, same_ms = (statistics.median(found[k][10:]) for k in ("page", "default", "same content"))
+    durations = [float(m.group(1)) for m in map(re.compile(r" 200 ([0-9.]+)ms$").search, lines) if m]
+    found = {label: durations[k::3][10:] for k, label in enumerate(labels)}  # in the order sent
+    page_ms, api_ms, same_ms = (statistics.median(found[k]) for k in labels)
     print(
         f"server     result page with pictures {page_ms:.2f} ms, API estimate {api_ms:.2f} ms (ratio "
         f"{page_ms / api_ms:.1f}); API estimate with the page's profile and simpler models "
-        f"{same_ms:.2f} ms (ratio {page_ms / same_ms:.1f}); medians of the server's access log"
+        f"{same_ms:.2f} ms (ratio {page_ms / same_ms:.1f}); medians of the server's access log, "
+        "requests taking turns"
     )
 
 

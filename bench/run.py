@@ -1,10 +1,11 @@
 """Measurements: figures and ratios printed, never asserted (`make bench`).
 
 Sections:
-- estimate: in-process time of one default estimate (median of repeated runs), beside
-  Pinocchio's RNEA called sample by sample in a Python loop on the same motion samples;
+- estimate: in-process time of one default estimate beside Pinocchio's RNEA called sample
+  by sample in a Python loop on the same motion samples, interleaved in rounds;
 - crosscheck: the Pinocchio cross-check's time beside the numpy estimate's;
-- batch: 10,000 table patients as one array batch beside 10,000 single estimates;
+- batch: 10,000 table patients as one array batch beside 10,000 single estimates,
+  interleaved (a batch, then a fifth of the singles);
 - sweep: a million-patient population sweep, chunked, its time and the process's peak memory;
 - law: cold derivation time of the closed-form law per table and sex;
 - population: a 50 x 50 population answer beside the brute-force grid it replaces;
@@ -44,7 +45,12 @@ def _median_seconds(fn: Callable[[], object], repeat: int) -> float:
     return statistics.median(times)
 
 
-def bench_estimate(repeat: int) -> None:
+def bench_estimate(repeat: int, rounds: int = 30) -> None:
+    """One estimate beside RNEA sample by sample, interleaved in ``rounds`` (the machine drifts).
+
+    Each round times ``repeat // 10`` estimates and three RNEA passes and takes their
+    medians; the ratio printed is the median of the rounds' ratios, with their range.
+    """
     from estimator import engine
 
     request = Request(75.0, 1.75, "male")
@@ -54,17 +60,32 @@ def bench_estimate(repeat: int) -> None:
         np.concatenate([getattr(p1.samples, k), getattr(p2.samples, k)]) for k in ("q", "qd", "qdd")
     )
     model = engine.build_model(engine.links(result.body))
-    engine.rnea_moments(model, q[:10], qd[:10], qdd[:10])  # warm: engine imported once
-    ours = _median_seconds(lambda: estimate(request), repeat)
-    theirs = _median_seconds(lambda: engine.rnea_moments(model, q, qd, qdd), max(repeat // 10, 9))
+
+    def rnea_pass() -> object:
+        return engine.rnea_moments(model, q, qd, qdd)
+
+    rnea_pass()  # warm: engine imported
+    for _ in range(50):
+        estimate(request)
+    ours, theirs = [], []
+    for _ in range(rounds):
+        ours.append(_median_seconds(lambda: estimate(request), max(repeat // 10, 5)))
+        theirs.append(_median_seconds(rnea_pass, 3))
+    ratios = sorted(t / o for o, t in zip(ours, theirs, strict=True))
     print(
-        f"estimate   one default estimate in-process: {ours * 1e3:.3f} ms (median of {repeat}); "
-        f"pinocchio.rnea sample by sample on its {len(q)} motion samples: {theirs * 1e3:.2f} ms "
-        f"(ratio {theirs / ours:.1f})"
+        f"estimate   one default estimate in-process: {statistics.median(ours) * 1e3:.3f} ms; "
+        f"pinocchio.rnea sample by sample on its {len(q)} motion samples: "
+        f"{statistics.median(theirs) * 1e3:.2f} ms (ratio {statistics.median(ratios):.1f}, rounds "
+        f"{ratios[0]:.1f}-{ratios[-1]:.1f}; {rounds} interleaved rounds)"
     )
 
 
-def bench_batch(patients: int) -> None:
+def bench_batch(patients: int, rounds: int = 5) -> None:
+    """A batch beside the same patients one by one, interleaved: a batch, then a slice of singles.
+
+    Every patient is estimated once alone over the ``rounds`` slices; the batch time is the
+    median of its ``rounds`` runs.
+    """
     from estimator.estimate import estimate_table_patients
 
     rng = np.random.default_rng(1)
@@ -76,16 +97,17 @@ def bench_batch(patients: int) -> None:
         Request(float(m), float(h), "male", phase1_duration_s=float(t1), phase2_duration_s=float(t2))
         for m, h, (t1, t2) in zip(mass, height, durations, strict=True)
     ]
-    t = time.perf_counter()
-    for request in singles:
-        estimate(request)
-    one_by_one = time.perf_counter() - t
-    together = min(
-        _timed(lambda: estimate_table_patients(template, mass, height, durations)) for _ in range(3)
-    )
+    together, one_by_one = [], 0.0
+    for part in np.array_split(np.arange(patients), rounds):
+        together.append(_timed(lambda: estimate_table_patients(template, mass, height, durations)))
+        t = time.perf_counter()
+        for i in part.tolist():
+            estimate(singles[i])
+        one_by_one += time.perf_counter() - t
+    batch = statistics.median(together)
     print(
-        f"batch      {patients} patients as one array batch: {together * 1e3:.0f} ms; as {patients} "
-        f"single estimates: {one_by_one:.2f} s (ratio {one_by_one / together:.0f})"
+        f"batch      {patients} patients as one array batch: {batch * 1e3:.0f} ms; as {patients} "
+        f"single estimates: {one_by_one:.2f} s (ratio {one_by_one / batch:.0f}; {rounds} interleaved rounds)"
     )
 
 
