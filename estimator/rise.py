@@ -675,8 +675,7 @@ def _summarise(group: Group, rows: slice) -> GroupSummary:
     lam2 = height[:, None] / (group.gravity * durations * durations)  # (p, 2)
     lam = lam2[:, k.phase_of_column]  # (p, 12), the columns of unit.lines
     index = unit.largest(lam2)
-    at = ((index + 1) * k.columns + k.column)[..., None] + k.around  # (p, 12, 3) into the mirrored lines
-    y = k.a_mirrored[at] + lam[..., None] * k.b_mirrored[at]  # the signal at and around each grid maximum
+    y = _around(k, index, lam)
     mag = np.abs(y)
     offset, vertex = parabola(mag[..., 0], mag[..., 1], mag[..., 2])
     peak = vertex.reshape(-1, 2, 2, 3)  # (p, phase, kind, joint)
@@ -702,12 +701,23 @@ def _summarise(group: Group, rows: slice) -> GroupSummary:
     )
 
 
+def _around(k: _Constants, index: NDArray[np.intp], lam: FloatArray) -> FloatArray:
+    """Return each column's signal at its grid maximum ``index`` and either side. (..., 12, 3)
+
+    ``lam`` is each column's lambda, shaped as ``index``; read from the mirrored lines, so a
+    maximum at an end of the grid sees equal neighbours.
+    """
+    at = ((index + 1) * k.columns + k.column)[..., None] + k.around  # into the mirrored lines
+    return np.asarray(k.a_mirrored[at] + lam[..., None] * k.b_mirrored[at])
+
+
 def _summarise_one(group: Group, patient: int) -> GroupSummary:
     """:func:`_summarise` of a group of one, bit for bit the same figures.
 
-    The grid is searched by the same array calls (and the centre of pressure's whole grid
-    scanned, as :func:`_cop_extremes_scanned` does); what follows works on a dozen values,
-    where a numpy call costs more than its arithmetic, so it is done on floats.
+    The grid is searched by the same array calls (the centre of pressure's whole grid
+    scanned as :func:`_cop_extremes_scanned` does, its extremes refined in the moments'
+    parabola call); what follows works on a dozen values, where a numpy call costs more
+    than its arithmetic, so it is done on floats.
     """
     unit = group.unit
     k = unit.constants
@@ -718,21 +728,15 @@ def _summarise_one(group: Group, patient: int) -> GroupSummary:
     lam2 = [height / (g * d * d) for d in t]
     lam = np.array([lam2[p] for p in _PHASE_OF_COLUMN])
     index = unit.largest(np.array([lam2]))[0]
-    at = ((index + 1) * k.columns + k.column)[:, None] + k.around  # (12, 3) into the mirrored lines
-    y = k.a_mirrored[at] + lam[:, None] * k.b_mirrored[at]
+    y = _around(k, index, lam)
     triples = np.abs(y)
     pulls = unit.link_mass + height / (g * (t[1] * t[1])) * unit.cop_lines[3] <= 0.0
     if pulls:  # the two-step search that steps around the pulling instants
         cop_min, cop_max, _, track = _cop_extremes(group, rows)
-    else:  # the track's extremes refined by the same parabola as the moments
-        track = _cop(group, rows, slice(None), pulls=False)
-        full = track[0]
-        last = len(full) - 1
-        around = [
-            [last - abs(last - abs(i + step)) for step in (-1, 0, 1)] for i in (full.argmin(), full.argmax())
-        ]
-        triples = np.concatenate([triples, _MIN_MAX[:, 0] * full[around]])
-        track = track[:, _TRACK]
+    else:  # the whole grid scanned, its extremes refined by the same parabola as the moments
+        full = _cop(group, rows, slice(None), pulls=False)
+        triples = np.concatenate([triples, _cop_triples(full)[:, 0]])
+        track = full[:, _TRACK]
     offset, vertex = parabola(triples[:, 0], triples[:, 1], triples[:, 2])
     i, x, v, sign = index.tolist(), offset.tolist(), vertex.tolist(), np.sign(y[:, 1]).tolist()
     if not pulls:
@@ -870,11 +874,19 @@ def _cop_extremes_scanned(
     the same parabola, for less overhead than the two-step search.
     """
     full = _cop(group, rows, slice(None), pulls=False)  # (p, n)
-    at = np.array([full.argmin(axis=1), full.argmax(axis=1)])[..., None] + _AROUND  # (2, p, 3)
-    # Reflected at the grid's ends (index -1 reads 1, n reads n - 2): an end sees equal
-    # neighbours, so the parabola leaves it where it is, exact.
-    last = full.shape[1] - 1
-    at = last - np.abs(last - np.abs(at))
-    y = _MIN_MAX * full[np.arange(len(full))[:, None], at]  # the minimum as the largest of -x
+    y = _cop_triples(full)
     _, vertex = parabola(y[..., 0], y[..., 1], y[..., 2])
     return -vertex[0], vertex[1], np.asarray(pulls), full[:, _TRACK]
+
+
+def _cop_triples(full: FloatArray) -> FloatArray:
+    """Return -x at and around each row's minimum and x around its maximum. (2, p, 3)
+
+    The minimum as the largest of -x, both for :func:`parabola`. Reflected at the grid's ends
+    (index -1 reads 1, n reads n - 2): an end sees equal neighbours, so the parabola leaves
+    it where it is, exact.
+    """
+    at = np.array([full.argmin(axis=1), full.argmax(axis=1)])[..., None] + _AROUND  # (2, p, 3)
+    last = full.shape[1] - 1
+    at = last - np.abs(last - np.abs(at))
+    return np.asarray(_MIN_MAX * full[np.arange(len(full))[:, None], at])
