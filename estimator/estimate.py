@@ -711,13 +711,11 @@ def profile(result: Estimate) -> Profile:
             sampled.append((ph.time_s[k], ph.samples.q[k], ph.moment[k]))
     else:
         sc = result.scenario
-        weight = sc.body_mass_kg * sc.gravity
         for unit in sc.unit.phases:
             k = keep(unit.number, len(unit.s))
             _, _, duration = sc.endpoints(unit.number)
-            lam = sc.height_m / (sc.gravity * duration**2)
-            moment = weight * sc.height_m * (unit.gravity[k] + lam * unit.inertial[k])
-            sampled.append((sc.start_time_s(unit.number) + unit.s[k] * duration, unit.motion.q[k], moment))
+            time_s = sc.start_time_s(unit.number) + unit.s[k] * duration
+            sampled.append((time_s, unit.motion.q[k], sc.moment(unit, k)))
     (t1, q1, m1), (t2, q2, m2) = sampled
     m1 = np.where(np.array(LOADED[1]), m1, np.nan)
     return Profile(

@@ -350,6 +350,19 @@ class Scenario:
         start, end, duration = self.endpoints(phase)
         return minimum_jerk(start.q, end.q, duration, s)
 
+    def lam(self, phase: int) -> float:
+        """lambda = H / (g T^2) of ``phase``. [-]"""
+        _, _, duration = self.endpoints(phase)
+        return self.height_m / (self.gravity * duration**2)
+
+    def moment(self, ph: UnitPhase, at: slice = slice(None)) -> FloatArray:
+        """Return the unit phase ``ph`` scaled to this patient at grid instants ``at``: M g H (a + lambda b).
+
+        Net joint moments, both legs. [N*m], (m, 3)
+        """
+        weight = self.body_mass_kg * self.gravity
+        return np.asarray(weight * self.height_m * (ph.gravity[at] + self.lam(ph.number) * ph.inertial[at]))
+
     def start_time_s(self, phase: int) -> float:
         """Return when ``phase`` starts, counted from the start of phase 1. [s]"""
         return 0.0 if phase == 1 else self.phase1_duration_s
@@ -413,9 +426,9 @@ def phases(scenario: Scenario) -> tuple[Phase, Phase]:
     out = []
     for ph in scenario.unit.phases:
         _, _, duration = scenario.endpoints(ph.number)
-        lam = scenario.height_m / (scenario.gravity * duration**2)
+        lam = scenario.lam(ph.number)
         weight = scenario.body_mass_kg * scenario.gravity
-        moment = weight * scenario.height_m * (ph.gravity + lam * ph.inertial)
+        moment = scenario.moment(ph)
         motion = Samples(ph.s, ph.motion.q, ph.motion.qd / duration, ph.motion.qdd / duration**2)
         floor = weight * lam * ph.momentum_rate
         floor[:, 1] += weight * scenario.unit.link_mass
