@@ -285,7 +285,7 @@ def page_recorded(
     result = estimate_recorded(to_domain(full), recording, seat_off_time_s, cutoff_hz)
     law, r, sc = result.closed_form.law, result.request, result.scenario
     recorded = PageResult(
-        response=respond(full, result, cross_check(result) if req.cross_check else None),
+        response=finish(full, result),
         profile=profile(result),
         postures=posture_geometry(result),
         governing={
@@ -311,7 +311,7 @@ def run_recorded(
         For an impossible patient or a recording the processing cannot carry.
     """
     result = estimate_recorded(to_domain(req), recording, seat_off_time_s, cutoff_hz)
-    return respond(req, result, cross_check(result) if req.cross_check else None)
+    return finish(req, result)
 
 
 def _cross_check(check: CrossCheck) -> Document:
@@ -372,9 +372,7 @@ def documents_many(requests: list[EstimateRequest]) -> list[Document | InputErro
     """
     results = estimate_many([to_domain(r) for r in requests])
     return [
-        result
-        if isinstance(result, InputError)
-        else document(req, result, cross_check(result) if req.cross_check else None)
+        result if isinstance(result, InputError) else document(req, result, _check(req, result))
         for req, result in zip(requests, results, strict=True)
     ]
 
@@ -424,7 +422,12 @@ def finish(req: EstimateRequest, result: Estimate) -> EstimateResponse:
     estimator.engine.EngineUnavailableError
         For a cross-check on a server without Pinocchio.
     """
-    return respond(req, result, cross_check(result) if req.cross_check else None)
+    return respond(req, result, _check(req, result))
+
+
+def _check(req: EstimateRequest, result: Estimate) -> CrossCheck | None:
+    """Return the engine's cross-check of ``result`` when ``req`` asks for one."""
+    return cross_check(result) if req.cross_check else None
 
 
 def finish_json(req: EstimateRequest, result: Estimate) -> bytes:
@@ -434,8 +437,7 @@ def finish_json(req: EstimateRequest, result: Estimate) -> bytes:
     held to the schema by the tests (test_api compares them with the validated CLI output,
     schemathesis checks every operation) instead of at every request.
     """
-    check = cross_check(result) if req.cross_check else None
-    return to_json(document(req, result, check))
+    return to_json(document(req, result, _check(req, result)))
 
 
 def export_text(req: EstimateRequest, fmt: str) -> str:
@@ -475,7 +477,7 @@ def page(req: EstimateRequest, downloads: bool = False) -> PageResult:
     result = estimate(to_domain(full))
     law, r = result.closed_form.law, result.request
     return PageResult(
-        response=respond(full, result, cross_check(result) if req.cross_check else None),
+        response=finish(full, result),
         profile=profile(result),
         postures=posture_geometry(result),
         governing={
