@@ -28,5 +28,10 @@ def static_url(context: Any, path: str) -> str:
 
 
 TEMPLATES.env.globals.update(
-    static_url=static_url, number=widgets.number, numbers=widgets.numbers, radios=widgets.radios
+    static_url=static_url,
+    number=widgets.number,
+    numbers=widgets.numbers,
+    radios=widgets.radios,
+    described=widgets.described,
+    error=widgets.error,
 )

@@ -1,4 +1,4 @@
-"""The form's inputs as HTML, for the templates: ``number(...)``, ``numbers(...)`` and ``radios(...)``.
+"""The form's inputs as HTML for the templates: number, numbers, radios, described, error.
 
 They read ``form`` (``values`` and ``errors``, see :class:`app.forms.Form`) from the page's
 context and write the markup the stylesheet and the accessibility tests expect: a label,
@@ -33,6 +33,18 @@ def _described(name: str, message: str | None) -> str:
 
 def _error(name: str, message: str | None) -> str:
     return f'<p class="error" id="{_text(name)}-error">{escape(message)}</p>' if message else ""
+
+
+@pass_context
+def described(context: Any, name: str) -> Markup:
+    """Return the attributes that mark input ``name`` invalid and tie it to its error, if it has one."""
+    return Markup(_described(name, context["form"].errors.get(name)))  # nosec B704: escaped in _described
+
+
+@pass_context
+def error(context: Any, name: str) -> Markup:
+    """Return the error message of input ``name``, if it has one."""
+    return Markup(_error(name, context["form"].errors.get(name)))  # nosec B704: escaped in _error
 
 
 @pass_context
