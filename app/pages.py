@@ -29,6 +29,7 @@ from estimator import __version__
 from estimator.closed_form import DURATION_RANGE_S, HEIGHT_RANGE_M
 from estimator.dynamics import STANDARD_GRAVITY
 from estimator.errors import InputError
+from estimator.rise import JOINTS
 
 router = APIRouter(include_in_schema=False)
 
@@ -88,7 +89,7 @@ def _what_if(
     rows = []
     for key, label, step in WHAT_IF:
         changes = []
-        for joint in ("ankle", "knee", "hip"):
+        for joint in JOINTS:
             s = getattr(result.response.sensitivity, joint)
             d = (
                 s.body_mass_nm_per_kg
