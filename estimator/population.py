@@ -109,10 +109,21 @@ class PopulationAnswer:
         return np.asarray(self.masses_kg[:, None] * self.rated_per_kg_nm[joint][None, :])
 
 
+def _base(population: Population, sex: str) -> Request:
+    """Return what every patient of ``sex`` shares: the template's motion, the table and device."""
+    return replace(
+        population.template or Request(body_mass_kg=1.0, height_m=1.0, sex=sex),
+        sex=sex,
+        anthropometry=population.anthropometry,
+        segments={},
+        rating=population.rating,
+    )
+
+
 def _estimates(
     population: Population, sex: str, pace: tuple[float, float], heights: FloatArray
 ) -> list[Estimate]:
-    base = population.template or Request(body_mass_kg=1.0, height_m=1.0, sex=sex)
+    base = _base(population, sex)
     if base.seat_height_m is not None:
         raise InputError("motion.seat_height_m", "population sizing takes postures, not a seat height")
     requests = [
@@ -120,12 +131,8 @@ def _estimates(
             base,
             body_mass_kg=population.mass_range_kg[1],
             height_m=float(h),
-            sex=sex,
-            anthropometry=population.anthropometry,
-            segments={},
             phase1_duration_s=pace[0],
             phase2_duration_s=pace[1],
-            rating=population.rating,
         )
         for h in heights
     ]
@@ -219,13 +226,7 @@ def exhaustive(population: Population, heights: int, masses: int) -> Exhaustive:
     worst: dict[str, tuple[float, float, Governing]] = {}
     count = 0
     for sex in population.sexes:
-        base = replace(
-            population.template or Request(body_mass_kg=1.0, height_m=1.0, sex=sex),
-            sex=sex,
-            anthropometry=population.anthropometry,
-            segments={},
-            rating=population.rating,
-        )
+        base = _base(population, sex)
         for pace in population.paces:
             for lo in range(0, len(mass), EXHAUSTIVE_CHUNK):
                 m, h = mass[lo : lo + EXHAUSTIVE_CHUNK], height[lo : lo + EXHAUSTIVE_CHUNK]
