@@ -188,12 +188,12 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         return _problem_response(too_slow(settings.body_timeout_s), {"Connection": "close"})
 
     @app.exception_handler(StarletteHTTPException)
-    async def _http(_: Request, exc: StarletteHTTPException) -> JSONResponse:
+    async def _http(request: Request, exc: StarletteHTTPException) -> JSONResponse:
         if exc.status_code == 400:  # FastAPI's answer to a body it could not read
-            if isinstance(exc.__cause__, BodyTooLargeError):
-                return _problem_response(too_large(settings.max_body_bytes))
+            if isinstance(exc.__cause__, BodyTooLargeError):  # raised while the framework read it
+                return await _too_large(request, exc.__cause__)
             if isinstance(exc.__cause__, BodyTooSlowError):
-                return _problem_response(too_slow(settings.body_timeout_s), {"Connection": "close"})
+                return await _too_slow(request, exc.__cause__)
             return _problem_response(invalid([FieldProblem(field="(body)", message=UNREADABLE_BODY)]))
         return _problem_response(http_problem(exc.status_code, str(exc.detail)), exc.headers)
 
