@@ -80,3 +80,18 @@ def test_web_concurrency_workers_share_the_load() -> None:
             statuses.append(conn.getresponse().status)
             conn.close()
         assert set(statuses) == {200}
+
+
+def test_the_server_takes_the_c_parser_and_event_loop() -> None:
+    """uvicorn's own choice where make run, the image and these tests start it: httptools, uvloop.
+
+    Both are pinned dependencies; without them uvicorn falls back to h11 and asyncio
+    without a word, at about half the request rate.
+    """
+    from uvicorn.config import Config
+    from uvicorn.protocols.http.httptools_impl import HttpToolsProtocol
+
+    config = Config("app.main:app")
+    config.load()
+    assert config.http_protocol_class is HttpToolsProtocol
+    assert config.get_loop_factory().__module__ == "uvloop"
