@@ -82,11 +82,12 @@ def test_web_concurrency_workers_share_the_load() -> None:
         assert set(statuses) == {200}
 
 
-def test_the_server_takes_the_c_parser_and_event_loop() -> None:
-    """uvicorn's own choice where make run, the image and these tests start it: httptools, uvloop.
+def test_the_server_takes_the_c_parser_and_asyncio_loop() -> None:
+    """uvicorn's own choice where make run, the image and these tests start it: httptools, asyncio.
 
-    Both are pinned dependencies; without them uvicorn falls back to h11 and asyncio
-    without a word, at about half the request rate.
+    httptools is a pinned dependency; without it uvicorn falls back to h11 without a word,
+    at about half the request rate. uvloop, which uvicorn would also take if installed,
+    stretched the mixed load test's p99.9 latency from 0.45 s to 1.3-2.5 s.
     """
     from uvicorn.config import Config
     from uvicorn.protocols.http.httptools_impl import HttpToolsProtocol
@@ -94,4 +95,4 @@ def test_the_server_takes_the_c_parser_and_event_loop() -> None:
     config = Config("app.main:app")
     config.load()
     assert config.http_protocol_class is HttpToolsProtocol
-    assert config.get_loop_factory().__module__ == "uvloop"
+    assert config.get_loop_factory().__module__.startswith("asyncio")
