@@ -87,7 +87,7 @@ def test_the_server_takes_the_c_parser_and_asyncio_loop() -> None:
 
     httptools is a pinned dependency; without it uvicorn falls back to h11 without a word,
     at about half the request rate. uvloop, which uvicorn would also take if installed,
-    stretched the mixed load test's p99.9 latency from 0.45 s to 1.3-2.5 s.
+    stretched the mixed load test's p99.9 latency from 0.44-0.52 s to 1.3-2.5 s.
     """
     from uvicorn.config import Config
     from uvicorn.protocols.http.httptools_impl import HttpToolsProtocol
