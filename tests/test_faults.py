@@ -146,6 +146,30 @@ def test_huge_bodies_get_413_and_memory_stays_bounded(live: Server) -> None:
     _still_answers(live)
 
 
+def test_huge_headers_are_cut_off_and_memory_stays_bounded(live: Server) -> None:
+    """A request head of megabytes is refused at the parser's limit (h11's 16 KB), not kept.
+
+    httptools, which uvicorn takes instead of h11 when it is installed, has no such limit:
+    it accepted a 112 MB header line and answered it, the server's RSS 141 -> 371 MB.
+    """
+    before = live.rss_kb()
+    for _ in range(10):
+        with socket.create_connection(("127.0.0.1", live.port), timeout=30) as s:
+            s.sendall(b"GET /healthz HTTP/1.1\r\nHost: x\r\nX-Padding: ")
+            answer = b""
+            try:
+                for _ in range(160):  # one header line of 10 MB, in 64 KB pieces
+                    s.sendall(b"a" * 65_536)
+                s.sendall(b"\r\n\r\n")
+                answer = s.recv(4096)
+            except OSError:
+                pass  # refused: the server closed the connection while it was sent
+        assert answer == b"" or answer.startswith(b"HTTP/1.1 4"), answer[:60]
+    growth_mb = (live.rss_kb() - before) / 1024
+    assert growth_mb < 50, growth_mb  # 100 MB were sent; none of it is kept
+    _still_answers(live)
+
+
 def test_slow_clients_get_408_while_others_are_answered(live: Server) -> None:
     body = json.dumps(DEFAULT).encode()
     sockets = []

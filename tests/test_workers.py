@@ -82,17 +82,17 @@ def test_web_concurrency_workers_share_the_load() -> None:
         assert set(statuses) == {200}
 
 
-def test_the_server_takes_the_c_parser_and_asyncio_loop() -> None:
-    """uvicorn's own choice where make run, the image and these tests start it: httptools, asyncio.
+def test_the_server_takes_h11_and_asyncio_loop() -> None:
+    """uvicorn's own choice where make run, the image and these tests start it: h11, asyncio.
 
-    httptools is a pinned dependency; without it uvicorn falls back to h11 without a word,
-    at about half the request rate. uvloop, which uvicorn would also take if installed,
+    uvicorn would take httptools or uvloop by itself if either were installed, so neither is.
+    With httptools a 112 MB header line was answered (test_faults holds the limit); uvloop
     stretched the mixed load test's p99.9 latency from 0.44-0.52 s to 1.3-2.5 s.
     """
     from uvicorn.config import Config
-    from uvicorn.protocols.http.httptools_impl import HttpToolsProtocol
+    from uvicorn.protocols.http.h11_impl import H11Protocol
 
     config = Config("app.main:app")
     config.load()
-    assert config.http_protocol_class is HttpToolsProtocol
+    assert config.http_protocol_class is H11Protocol
     assert config.get_loop_factory().__module__.startswith("asyncio")
