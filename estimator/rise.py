@@ -64,8 +64,6 @@ _AROUND: Final = np.array([-1, 0, 1])
 _MIN_MAX: Final = np.array([-1.0, 1.0])[:, None, None]
 #: Groups up to this size keep every patient's CoP track in their summary (1 MB at most).
 TRACK_MAX: Final = 1024
-#: The phase of each column of :attr:`UnitRise.lines`.
-_PHASE_OF_COLUMN: Final = (0,) * 6 + (1,) * 6
 #: Groups up to this size find their peaks by scanning the grid; larger ones query the envelopes.
 SCAN_MAX: Final = 8
 
@@ -739,7 +737,7 @@ def _summarise_one(group: Group, patient: int) -> GroupSummary:
     mass, height = group.mass_kg[patient].item(), group.height_m[patient].item()
     t = group.durations_s[patient].tolist()
     lam2 = [height / (g * d * d) for d in t]
-    lam = np.array([lam2[p] for p in _PHASE_OF_COLUMN])
+    lam = np.array(lam2)[k.phase_of_column]
     index = unit.largest(np.array([lam2]))[0]
     y = _around(k, index, lam)
     triples = np.abs(y)
