@@ -252,7 +252,7 @@ def _simpler(result: Estimate) -> Document:
     if isinstance(result, RecordedEstimate):  # its own motion: the pendulums over its samples
         models = compare_simpler(sc.chain, result.phases[1], sc.gravity)
     else:  # a modelled rise: its unit rise's lines, scaled
-        models = compare_scaled(sc.unit, sc.body_mass_kg, sc.height_m, sc.phase2_duration_s, sc.gravity)
+        models = compare_scaled(sc)
     return {
         "three_link_ankle_peak_nm": models.three_link_ankle_nm,
         "tip_ankle_peak_nm": models.tip_ankle_nm,

@@ -38,7 +38,7 @@ from functools import lru_cache
 import numpy as np
 
 from estimator.dynamics import STANDARD_GRAVITY, Chain, FloatArray, centre_of_mass
-from estimator.rise import Phase, UnitRise
+from estimator.rise import Phase, Scenario, UnitRise
 
 
 @dataclass(frozen=True)
@@ -159,17 +159,12 @@ def unit_pendulums(unit: UnitRise) -> UnitPendulums:
     )
 
 
-def compare_scaled(
-    unit: UnitRise,
-    mass_kg: float,
-    height_m: float,
-    phase2_duration_s: float,
-    gravity: float = STANDARD_GRAVITY,
-) -> SimplerModels:
-    """Return :func:`compare` for a patient whose rise is ``unit`` scaled, from its lines."""
-    lines = unit_pendulums(unit)
-    lam = height_m / (gravity * phase2_duration_s**2)
-    weight_height = mass_kg * gravity * height_m
+def compare_scaled(scenario: Scenario) -> SimplerModels:
+    """Return :func:`compare` for a modelled ``scenario`` (its unit rise scaled), from its lines."""
+    lines = unit_pendulums(scenario.unit)
+    lam = scenario.lam(2)
+    weight = scenario.body_mass_kg * scenario.gravity
+    weight_height = weight * scenario.height_m
 
     def largest(rows: FloatArray) -> float:
         return float(np.max(np.abs(rows[0] + lam * rows[1])))
@@ -178,5 +173,5 @@ def compare_scaled(
         weight_height * largest(lines.ankle),
         weight_height * largest(lines.tip),
         weight_height * largest(lines.sip),
-        mass_kg * gravity * float(np.max(lines.leg[0] + lam * lines.leg[1])),
+        weight * float(np.max(lines.leg[0] + lam * lines.leg[1])),
     )

@@ -219,7 +219,7 @@ def test_scaled_pendulums_equal_the_ones_over_the_patients_samples(request_: dic
     result = estimate(to_domain(EstimateRequest.model_validate(request_)))
     sc = result.scenario
     sampled = compare(sc.chain, result.phases[1], sc.gravity)
-    scaled = compare_scaled(sc.unit, sc.body_mass_kg, sc.height_m, sc.phase2_duration_s, sc.gravity)
+    scaled = compare_scaled(sc)
     for name, value in vars(sampled).items():
         assert getattr(scaled, name) == pytest.approx(value, rel=1e-9, abs=1e-9), name
 
