@@ -26,6 +26,7 @@ magnitude (:func:`grid_peaks`), on a 1025-point grid per phase: within 5e-9 of a
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass, fields
 from functools import cached_property, lru_cache
@@ -236,6 +237,45 @@ class UnitRise:
         value = k.a[flat] + lam_e * k.b[flat]  # signed; odd envelopes hold the minima
         up, down = line[:, 0::2], line[:, 1::2]
         return np.asarray(np.where(value[:, 0::2] >= -value[:, 1::2], up, down))
+
+    def largest_one(self, lam: list[float]) -> list[int]:
+        """:meth:`largest` of one patient's two lambdas, on floats: the same twelve indices.
+
+        One bisection per phase into the envelopes' breaks, then each column's two
+        candidate lines compared as :meth:`largest` compares them.
+        """
+        if "envelopes" not in self.__dict__:
+            return list(self.largest(np.array([lam]))[0].tolist())
+        a, b = self.constants.a, self.constants.b
+        out = []
+        for phase_lam, (breaks, stretches) in zip(lam, self._envelope_lists, strict=True):
+            for up, at_up, down, at_down in stretches[bisect.bisect_right(breaks, phase_lam)]:
+                upper = a.item(at_up) + phase_lam * b.item(at_up)
+                lower = a.item(at_down) + phase_lam * b.item(at_down)
+                out.append(up if upper >= -lower else down)
+        return out
+
+    @cached_property
+    def _envelope_lists(self) -> list[tuple[list[float], list[list[tuple[int, int, int, int]]]]]:
+        """:attr:`envelopes` as lists for :meth:`largest_one`: per phase, breaks and stretches.
+
+        A stretch holds per column of the phase (in column order) the grid indices of its
+        envelope's line and of its negatives' line, each beside its index into the
+        flattened lines.
+        """
+        k = self.constants
+        out = []
+        for phase, (breaks, lines) in enumerate(self.envelopes):
+            columns = np.flatnonzero(k.phase_of_column == phase).tolist()
+            stretches = [
+                [
+                    (up, up * k.columns + c, down, down * k.columns + c)
+                    for c, up, down in zip(columns, row[0::2], row[1::2], strict=True)
+                ]
+                for row in lines.tolist()
+            ]
+            out.append((breaks.tolist(), stretches))
+        return out
 
     @cached_property
     def constants(self) -> _Constants:
@@ -725,31 +765,34 @@ def _around(k: _Constants, index: NDArray[np.intp], lam: FloatArray) -> FloatArr
 def _summarise_one(group: Group, patient: int) -> GroupSummary:
     """:func:`_summarise` of a group of one, bit for bit the same figures.
 
-    The grid is searched by the same array calls (the centre of pressure's whole grid
-    scanned as :func:`_cop_extremes_scanned` does, its extremes refined in the moments'
-    parabola call); what follows works on a dozen values, where a numpy call costs more
-    than its arithmetic, so it is done on floats.
+    The grid is searched as the array path searches it (:meth:`UnitRise.largest_one` on
+    floats; the centre of pressure's whole grid scanned as :func:`_cop_extremes_scanned`
+    does, its extremes refined in the moments' parabola call); what follows works on a
+    dozen values, where a numpy call costs more than its arithmetic, so it is done on floats.
     """
     unit = group.unit
     k = unit.constants
     g = group.gravity
-    rows = slice(patient, patient + 1)
-    mass, height = group.mass_kg[patient].item(), group.height_m[patient].item()
+    mass, height = group.mass_kg.item(patient), group.height_m.item(patient)
     t = group.durations_s[patient].tolist()
     lam2 = [height / (g * d * d) for d in t]
-    lam = np.array(lam2)[k.phase_of_column]
-    index = unit.largest(np.array([lam2]))[0]
-    y = _around(k, index, lam)
+    index = unit.largest_one(lam2)
+    y = _around(k, np.array(index), np.array(lam2)[k.phase_of_column])
     triples = np.abs(y)
     pulls = unit.link_mass + height / (g * (t[1] * t[1])) * unit.cop_lines[3] <= 0.0
     if pulls:  # the two-step search that steps around the pulling instants
-        cop_min, cop_max, _, track = _cop_extremes(group, rows)
+        cop_min, cop_max, _, track = _cop_extremes(group, slice(patient, patient + 1))
     else:  # the whole grid scanned, its extremes refined by the same parabola as the moments
-        full = _cop(group, rows, slice(None), pulls=False)
-        triples = np.concatenate([triples, _cop_triples(full)[:, 0]])
+        full = _cop(group, slice(patient, patient + 1), slice(None), pulls=False)
         track = full[:, _TRACK]
+        x = full[0]
+        last = len(x) - 1
+        cop = []  # -x around the minimum and x around the maximum, reflected as _cop_triples does
+        for sign_of, extreme in ((-1.0, int(x.argmin())), (1.0, int(x.argmax()))):
+            cop.append([sign_of * x.item(last - abs(last - abs(extreme + step))) for step in (-1, 0, 1)])
+        triples = np.concatenate([triples, cop])
     offset, vertex = parabola(triples[:, 0], triples[:, 1], triples[:, 2])
-    i, x, v, sign = index.tolist(), offset.tolist(), vertex.tolist(), np.sign(y[:, 1]).tolist()
+    x, v, sign = offset.tolist(), vertex.tolist(), np.sign(y[:, 1]).tolist()
     if not pulls:
         cop_min, cop_max = np.array([-v[12]]), np.array([v[13]])
     wh = mass * g * height
@@ -771,8 +814,8 @@ def _summarise_one(group: Group, patient: int) -> GroupSummary:
         strongest.append(max(wh * v[6 * p + 3 + j] / t[p] * loaded[p] for p in range(2)))
     return GroupSummary(
         phase_peak=np.array([[[wh * sign[c] * v[c] for c in row] for row in moment]]),
-        phase_peak_s=np.array([[[(i[c] + x[c]) / (k.n - 1) for c in row] for row in moment]]),
-        phase_peak_index=np.array([[[i[c] for c in row] for row in moment]]),
+        phase_peak_s=np.array([[[(index[c] + x[c]) / (k.n - 1) for c in row] for row in moment]]),
+        phase_peak_index=np.array([[[index[c] for c in row] for row in moment]]),
         rms_nm=np.array([rms]),
         peak_speed_deg_s=np.array([fastest]),
         peak_power_w=np.array([strongest]),

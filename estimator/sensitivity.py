@@ -158,10 +158,11 @@ def group_sensitivity(group: Group, summary: GroupSummary, postures_of: PostureR
 
 
 def _sensitivity_of_one(group: Group, summary: GroupSummary, memo: _Memo) -> GroupSensitivity:
-    """:func:`group_sensitivity` of a group of one, bit for bit the same, on floats.
+    """:func:`group_sensitivity` of a group of one, bit for bit the same.
 
-    The memo's differences are read and interpolated by the same array calls; the rest is
-    a few dozen values, where a numpy call costs more than its arithmetic.
+    The three peaks' windows and weights are a dozen values, worked out on floats (a numpy
+    call costs more than their arithmetic); the differences are read, interpolated and
+    scaled by the group's own array operations.
     """
     h, n, g = RELATIVE_STEP, memo.grid, group.gravity
     mass, height = group.mass_kg[0].item(), group.height_m[0].item()
@@ -177,24 +178,20 @@ def _sensitivity_of_one(group: Group, summary: GroupSummary, memo: _Memo) -> Gro
         x = s[ph][j] * (n - 1) - centre
         weights.append([c0 + x * (c1 + x * c2) for c0, c1, c2 in _LAGRANGE_COLUMNS])
         window.append([ph * n + centre + step for step in (-1, 0, 1)])
-    both = np.einsum("pjk,pjkc->pjc", np.array([weights]), memo.at(np.array([window])))[0].tolist()
-    pairs = len(both[0]) // 2
+    both = np.einsum("pjk,pjkc->pjc", np.array([weights]), memo.at(np.array([window])))[0]  # (3, 26)
+    pairs = both.shape[-1] // 2
     wh = mass * g * height
-    change = []
-    for j, ph in enumerate(governing):
-        lam = (height / g) / (t[ph] * t[ph])
-        scale = ((peak[ph][j] > 0.0) - (peak[ph][j] < 0.0)) * wh
-        da, db = both[j][:pairs], both[j][pairs:]
-        change.append([scale * (a + lam * b) for a, b in zip(da, db, strict=True)])
+    lam = np.array([(height / g) / (t[ph] * t[ph]) for ph in governing])
+    scale = np.array([((peak[ph][j] > 0.0) - (peak[ph][j] < 0.0)) * wh for j, ph in enumerate(governing)])
+    change = scale[:, None] * (both[:, :pairs] + lam[:, None] * both[:, pairs:])  # (3, 13)
     # numpy's power, as the group's (it may round unlike Python's by an ulp).
     value = (
         memo.values_or_one * group.mass_kg[:, None] ** _MASS_POWER * group.height_m[:, None] ** _HEIGHT_POWER
     )
-    per_unit = [given / (2.0 * h * v) for given, v in zip(memo.given_list, value[0].tolist(), strict=True)]
     return GroupSensitivity(
         body_mass_nm_per_kg=summary.peak_nm / group.mass_kg[:, None],
-        height_nm_per_m=np.array([[c[0] / (2.0 * h * height) for c in change]]),
-        segments=np.array([[[d * f for d, f in zip(c[1:], per_unit, strict=True)] for c in change]]),
+        height_nm_per_m=change[None, :, 0] / (2.0 * h * height),
+        segments=change[None, :, 1:] * (memo.given / (2.0 * h * value))[:, None, :],
     )
 
 
@@ -246,7 +243,6 @@ class _Memo:
         values = np.array([getattr(unit.segment(segment), name) for segment, name in PARAMETERS])
         self.given = (values > 0).astype(float)
         self.values_or_one = np.where(values > 0, values, 1.0)
-        self.given_list = self.given.tolist()
         self.grid = GRID_POINTS
         # (key, joint, da of each parameter then db of each): parameters contiguous to gather
         self.table = np.empty((2 * self.grid, 3, len(bodies)))

@@ -125,6 +125,20 @@ def test_envelope_look_up_finds_the_grid_maximum(sex: str) -> None:
     np.testing.assert_array_equal(scan[np.arange(len(lam))[:, None], got, columns], scan.max(axis=1))
 
 
+def test_one_patients_look_up_is_the_groups() -> None:
+    # One patient's look-up on floats against the array look-up, index for index, on random
+    # lambdas and on the envelopes' own breaks (where bisect_right must match searchsorted's
+    # side="right").
+    unit = scenario_of(Request(75.0, 1.75, "male")).unit
+    unit.envelopes  # noqa: B018  (built, as for every table patient)
+    rng = np.random.default_rng(8)
+    lam = np.exp(rng.uniform(np.log(1e-4), np.log(100.0), size=(500, 2)))
+    on_breaks = np.stack([np.resize(breaks, 200) for breaks, _ in unit.envelopes], axis=1)
+    lam = np.concatenate([lam, on_breaks, np.nextafter(on_breaks, 0.0)])
+    for row, want in zip(lam.tolist(), unit.largest(lam).tolist(), strict=True):
+        assert unit.largest_one(row) == want
+
+
 def test_many_patients_together_equal_each_alone() -> None:
     rng = np.random.default_rng(11)
     p = 300  # beyond the scan, through the envelopes
