@@ -14,7 +14,7 @@ CHROMIUM   := /usr/bin/chromium
 WRK        := /usr/bin/wrk
 SUDO       := $(if $(filter 0,$(shell id -u)),,sudo)
 
-.PHONY: run test lint typecheck unit bench audit lock clean screenshots
+.PHONY: run test lint typecheck unit bench profile audit lock clean screenshots
 
 run: $(RUN_STAMP)
 	$(BIN)/uvicorn app.main:app --host $(HOST) --port $(PORT) --no-access-log
@@ -38,6 +38,11 @@ bench: $(TEST_STAMP) $(WRK)
 	$(BIN)/python bench/run.py
 	$(BIN)/python bench/http_load.py
 	$(BIN)/python bench/load.py
+
+# Where one route's time goes, in process: pyinstrument's call tree (ROUTE=estimate|batch|page).
+ROUTE ?= estimate
+profile: $(TEST_STAMP)
+	$(BIN)/python bench/request_profile.py --route $(ROUTE)
 
 # Known vulnerabilities in the pinned versions. --strict fails when a package could not be
 # checked, so unreachable vulnerability data is never mistaken for a clean result. The locks
