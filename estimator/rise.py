@@ -860,11 +860,19 @@ def _cop_where_pushing(
     height = group.height_m[rows][:, None]
     lam = height / (group.gravity * group.durations_s[rows][:, 1:] ** 2)  # (p, 1)
     every = slice(None) if instants is _TRACK else instants
-    push = group.unit.link_mass + lam * e[every]  # F_z / (M g)
+    # In place, each step the same operation as H (c + lambda d) / (m + lambda e) written out:
+    # these arrays are patients x instants, and every temporary would be one more of them.
+    push = lam * e[every]
+    push += group.unit.link_mass  # F_z / (M g)
+    x = lam * d[every]
+    x += c[every]
+    x *= height
     if known:
-        return np.asarray(height * (c[every] + lam * d[every]) / push), np.ones((), dtype=bool)
+        x /= push
+        return x, np.ones((), dtype=bool)
     pushing = push > 0.0
-    return np.asarray(height * (c[every] + lam * d[every]) / np.where(pushing, push, 1.0)), pushing
+    np.divide(x, push, out=x, where=pushing)
+    return x, pushing
 
 
 def _cop_extremes(
@@ -888,9 +896,12 @@ def _cop_extremes(
     track: FloatArray | None
     if pulling:  # where the floor pulls: never an extreme, never refined across
         x, pushing = _cop_where_pushing(group, rows)  # (p, m)
-        lowest = np.where(pushing, x, np.inf).argmin(axis=-1)
-        highest = np.where(pushing, x, -np.inf).argmax(axis=-1)
         track = np.where(pushing, x, np.nan) if len(lam) <= TRACK_MAX else None  # kept only then
+        pulled = ~pushing
+        np.copyto(x, np.inf, where=pulled)
+        lowest = x.argmin(axis=-1)
+        np.copyto(x, -np.inf, where=pulled)
+        highest = x.argmax(axis=-1)
     else:
         track = _cop(group, rows, pulls=False)
         lowest, highest = track.argmin(axis=-1), track.argmax(axis=-1)
