@@ -246,36 +246,25 @@ class UnitRise:
         """
         if "envelopes" not in self.__dict__:
             return list(self.largest(np.array([lam]))[0].tolist())
-        a, b = self.constants.a, self.constants.b
+        k = self.constants
+        a, b, width = k.a.item, k.b.item, k.columns
         out = []
-        for phase_lam, (breaks, stretches) in zip(lam, self._envelope_lists, strict=True):
-            for up, at_up, down, at_down in stretches[bisect.bisect_right(breaks, phase_lam)]:
-                upper = a.item(at_up) + phase_lam * b.item(at_up)
-                lower = a.item(at_down) + phase_lam * b.item(at_down)
+        for phase_lam, (breaks, lines, columns) in zip(lam, self._envelope_breaks, strict=True):
+            row = lines[bisect.bisect_right(breaks, phase_lam)].tolist()
+            for c, up, down in zip(columns, row[0::2], row[1::2], strict=True):
+                upper = a(up * width + c) + phase_lam * b(up * width + c)
+                lower = a(down * width + c) + phase_lam * b(down * width + c)
                 out.append(up if upper >= -lower else down)
         return out
 
     @cached_property
-    def _envelope_lists(self) -> list[tuple[list[float], list[list[tuple[int, int, int, int]]]]]:
-        """:attr:`envelopes` as lists for :meth:`largest_one`: per phase, breaks and stretches.
-
-        A stretch holds per column of the phase (in column order) the grid indices of its
-        envelope's line and of its negatives' line, each beside its index into the
-        flattened lines.
-        """
+    def _envelope_breaks(self) -> list[tuple[list[float], NDArray[np.intp], list[int]]]:
+        """Per phase, :attr:`envelopes`' breaks as a list (to bisect), its lines and its columns."""
         k = self.constants
-        out = []
-        for phase, (breaks, lines) in enumerate(self.envelopes):
-            columns = np.flatnonzero(k.phase_of_column == phase).tolist()
-            stretches = [
-                [
-                    (up, up * k.columns + c, down, down * k.columns + c)
-                    for c, up, down in zip(columns, row[0::2], row[1::2], strict=True)
-                ]
-                for row in lines.tolist()
-            ]
-            out.append((breaks.tolist(), stretches))
-        return out
+        return [
+            (breaks.tolist(), lines, np.flatnonzero(k.phase_of_column == phase).tolist())
+            for phase, (breaks, lines) in enumerate(self.envelopes)
+        ]
 
     @cached_property
     def constants(self) -> _Constants:
