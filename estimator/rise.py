@@ -27,7 +27,10 @@ magnitude (:func:`grid_peaks`), on a 1025-point grid per phase: within 5e-9 of a
 from __future__ import annotations
 
 import bisect
+import itertools
 import math
+import os
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, fields
 from functools import cached_property, lru_cache
 from typing import Any, Final
@@ -687,19 +690,42 @@ class GroupSummary:
         )
 
 
-#: Patients summarised together at a time: bounds memory at about 10 MB per array.
+#: Most patients summarised together in one chunk: bounds memory at about 10 MB per array
+#: and chunk (THREADS chunks at a time).
 CHUNK: Final = 4096
+#: Chunks summarised at once, one per core this process may run on: numpy's loops release
+#: the GIL, so a second chunk runs beside the first (10,000 patients: about half the time).
+THREADS: Final = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
 
 
-def summarise(group: Group) -> GroupSummary:
+@lru_cache(maxsize=4)
+def _pool(threads: int) -> ThreadPoolExecutor:
+    """The ``threads`` threads that summarise chunks, started on first use (per process)."""
+    return ThreadPoolExecutor(max_workers=threads, thread_name_prefix="sts-summarise")
+
+
+# A forked child has none of its parent's threads: it starts its own pool when it needs one.
+os.register_at_fork(after_in_child=_pool.cache_clear)
+
+
+def summarise(group: Group, threads: int = THREADS) -> GroupSummary:
     """Return every patient's peaks, RMS, speed, power and centre-of-pressure extremes.
 
-    All from the unit rise's stacked arrays, a chunk of patients at a time; no dynamics is
-    evaluated here.
+    All from the unit rise's stacked arrays, a chunk of patients at a time, up to
+    ``threads`` chunks at once; no dynamics is evaluated here. Each chunk is computed on
+    its own, so the figures do not depend on ``threads``.
     """
-    parts = [_summarise(group, slice(lo, lo + CHUNK)) for lo in range(0, len(group.mass_kg), CHUNK)]
-    if len(parts) == 1:
-        return parts[0]
+    p = len(group.mass_kg)
+    count = -(-p // CHUNK)
+    if count == 1:
+        return _summarise(group, slice(0, p))
+    count = -(-count // threads) * threads  # equal chunks, a whole number per thread
+    bounds = [p * k // count for k in range(count + 1)]
+    chunks = [slice(lo, hi) for lo, hi in itertools.pairwise(bounds)]
+    if threads > 1:
+        parts = list(_pool(threads).map(lambda rows: _summarise(group, rows), chunks))
+    else:
+        parts = [_summarise(group, rows) for rows in chunks]
     return GroupSummary(
         *(np.concatenate([getattr(part, f.name) for part in parts]) for f in fields(GroupSummary)[:-1])
     )

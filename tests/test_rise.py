@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import multiprocessing
 from dataclasses import fields
 
 import numpy as np
@@ -19,7 +20,7 @@ from estimator.estimate import (
     estimate_table_patients,
     scenario_of,
 )
-from estimator.rise import Scenario, upper_envelope
+from estimator.rise import CHUNK, Group, Scenario, summarise, upper_envelope
 
 
 def _brute(scenario: Scenario, phase: int, n: int = 200_001) -> tuple[np.ndarray, np.ndarray]:
@@ -222,3 +223,52 @@ def test_centre_of_pressure_extremes_match_the_whole_grid(duration: float) -> No
     assert result.balance.cop_max_m == pytest.approx(cop.max(), rel=1e-4, abs=2e-6)
     assert result.balance.cop_min_m <= cop.min() + 1e-12
     assert result.balance.cop_max_m >= cop.max() - 1e-12
+
+
+def _cohort(p: int) -> Group:
+    rng = np.random.default_rng(21)
+    kind, _ = _kind(Request(75.0, 1.75, "female"))
+    return Group(
+        unit=kind.unit,
+        mass_kg=rng.uniform(30.0, 250.0, p),
+        height_m=rng.uniform(1.2, 2.1, p),
+        durations_s=rng.uniform(0.3, 5.0, (p, 2)),  # short rises pull on the floor: both paths
+    )
+
+
+def test_summary_does_not_depend_on_threads_or_chunks() -> None:
+    # Beyond one chunk the group is cut into equal chunks, summarised on threads; every
+    # patient's figures must be those of the serial run and of that patient alone, bit for bit.
+    group = _cohort(CHUNK * 2 + 777)
+    threaded, serial = summarise(group, threads=2), summarise(group, threads=1)
+    assert bool(threaded.floor_pulls.any())
+    assert not bool(threaded.floor_pulls.all())
+    for f in fields(threaded)[:-1]:
+        np.testing.assert_array_equal(getattr(threaded, f.name), getattr(serial, f.name), f.name)
+    for i in range(0, len(group.mass_kg), 613):
+        alone = summarise(
+            Group(
+                group.unit, group.mass_kg[i : i + 1], group.height_m[i : i + 1], group.durations_s[i : i + 1]
+            )
+        )
+        for f in fields(threaded)[:-1]:
+            np.testing.assert_array_equal(getattr(threaded, f.name)[i], getattr(alone, f.name)[0], f.name)
+
+
+def _summarise_in_child(p: int) -> None:
+    summarise(_cohort(p), threads=2)
+
+
+def test_a_forked_child_summarises_on_its_own_threads() -> None:
+    # A child forked after the parent started its threads has none of them; it must start
+    # its own pool instead of queueing work for threads that do not exist (it would hang).
+    summarise(_cohort(CHUNK + 1), threads=2)  # the parent's pool is running
+    child = multiprocessing.get_context("fork").Process(target=_summarise_in_child, args=(CHUNK + 1,))
+    child.start()
+    child.join(timeout=120)
+    hung = child.is_alive()
+    if hung:
+        child.kill()
+        child.join()
+    assert not hung
+    assert child.exitcode == 0
