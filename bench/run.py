@@ -5,7 +5,8 @@ Sections:
   by sample in a Python loop on the same motion samples, interleaved in rounds;
 - crosscheck: the Pinocchio cross-check's time beside the numpy estimate's;
 - batch: 10,000 table patients as one array batch beside 10,000 single estimates,
-  interleaved (a batch, then a fifth of the singles);
+  interleaved (a batch, then a fifth of the singles); then the batch's summary on one
+  thread per core beside one thread;
 - sweep: a million-patient population sweep, chunked, its time and the process's peak memory;
 - law: cold derivation time of the closed-form law per table and sex;
 - population: a 50 x 50 population answer beside the brute-force grid it replaces;
@@ -23,7 +24,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from estimator import closed_form
+from estimator import closed_form, rise
 from estimator.closed_form import DURATION_RANGE_S, HEIGHT_RANGE_M
 from estimator.estimate import Request, cross_check, estimate
 from estimator.rise import JOINTS
@@ -108,6 +109,18 @@ def bench_batch(patients: int, rounds: int = 5) -> None:
     print(
         f"batch      {patients} patients as one array batch: {batch * 1e3:.0f} ms; as {patients} "
         f"single estimates: {one_by_one:.2f} s (ratio {one_by_one / batch:.0f}; {rounds} interleaved rounds)"
+    )
+    # The batch's summary runs on one thread per core; the same on one thread, for comparison.
+    group = estimate_table_patients(template, mass, height, durations).group
+    on_threads, on_one = [], []
+    for _ in range(rounds):
+        on_threads.append(_timed(lambda: rise.summarise(group)))
+        on_one.append(_timed(lambda: rise.summarise(group, threads=1)))
+    threaded, serial = statistics.median(on_threads), statistics.median(on_one)
+    print(
+        f"batch      its summary on {rise.THREADS} threads: {threaded * 1e3:.0f} ms, on one: "
+        f"{serial * 1e3:.0f} ms (ratio {serial / threaded:.2f}); the batch on one thread would be about "
+        f"{(batch + serial - threaded) * 1e3:.0f} ms (ratio {one_by_one / (batch + serial - threaded):.0f})"
     )
 
 
