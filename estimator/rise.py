@@ -719,10 +719,13 @@ def summarise(group: Group, threads: int = THREADS) -> GroupSummary:
     count = -(-p // CHUNK)
     if count == 1:
         return _summarise(group, slice(0, p))
-    count = -(-count // threads) * threads  # equal chunks, a whole number per thread
+    # Equal chunks, a whole number per thread, and never more threads than chunks of CHUNK:
+    # a process that sees many cores (a container's host) does not cut patients finer.
+    workers = min(threads, count)
+    count = -(-count // workers) * workers
     bounds = [p * k // count for k in range(count + 1)]
     chunks = [slice(lo, hi) for lo, hi in itertools.pairwise(bounds)]
-    if threads > 1:
+    if workers > 1:
         parts = list(_pool(threads).map(lambda rows: _summarise(group, rows), chunks))
     else:
         parts = [_summarise(group, rows) for rows in chunks]

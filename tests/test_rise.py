@@ -241,10 +241,12 @@ def test_summary_does_not_depend_on_threads_or_chunks() -> None:
     # patient's figures must be those of the serial run and of that patient alone, bit for bit.
     group = _cohort(CHUNK * 2 + 777)
     threaded, serial = summarise(group, threads=2), summarise(group, threads=1)
+    many = summarise(group, threads=16)  # more threads than chunks: three chunks on three
     assert bool(threaded.floor_pulls.any())
     assert not bool(threaded.floor_pulls.all())
     for f in fields(threaded)[:-1]:
         np.testing.assert_array_equal(getattr(threaded, f.name), getattr(serial, f.name), f.name)
+        np.testing.assert_array_equal(getattr(many, f.name), getattr(serial, f.name), f.name)
     for i in range(0, len(group.mass_kg), 613):
         alone = summarise(
             Group(
