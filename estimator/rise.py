@@ -802,13 +802,8 @@ def _summarise_one(group: Group, patient: int) -> GroupSummary:
         cop_min, cop_max, _, track = _cop_extremes(group, slice(patient, patient + 1))
     else:  # the whole grid scanned, its extremes refined by the same parabola as the moments
         full = _cop(group, slice(patient, patient + 1), slice(None), pulls=False)
+        triples = np.concatenate([triples, _cop_triples(full)[:, 0]])
         track = full[:, _TRACK]
-        along = full[0]
-        last = len(along) - 1
-        cop = []  # -x around the minimum and x around the maximum, reflected as _cop_triples does
-        for sign_of, extreme in ((-1.0, int(along.argmin())), (1.0, int(along.argmax()))):
-            cop.append([sign_of * along.item(last - abs(last - abs(extreme + step))) for step in (-1, 0, 1)])
-        triples = np.concatenate([triples, cop])
     offset, vertex = parabola(triples[:, 0], triples[:, 1], triples[:, 2])
     x, v, sign = offset.tolist(), vertex.tolist(), np.sign(y[:, 1]).tolist()
     if not pulls:
