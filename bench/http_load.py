@@ -29,6 +29,8 @@ from pathlib import Path
 from serving import ROOT, free_port, requests_per_second, start, stop, wait_ready, wrk
 
 DEFAULT = {"patient": {"body_mass_kg": 75.0, "height_m": 1.75, "sex": "male"}}
+#: The result page of the default patient with a gearbox, as the form sends it.
+PAGE_QUERY = "mass=75&height=175&sex=male&gear=100"
 POST = Path(__file__).with_name("post.lua")
 
 
@@ -84,7 +86,7 @@ def server_times(count: int = 100) -> None:
     port = free_port()
     log = Path(tempfile.mkdtemp()) / "access.log"
     proc = start(port, log=log)
-    page = "/?mass=75&height=175&sex=male&gear=100"
+    page = f"/?{PAGE_QUERY}"
     plain = {**DEFAULT, "rating": {"gear_ratio": 100.0}}
     same = {**plain, "include_profile": True, "include_simpler_models": True}
     labels = ("page", "default", "same content")

@@ -24,18 +24,18 @@ import statistics
 import time
 
 from fastapi import FastAPI
+from http_load import DEFAULT, PAGE_QUERY
 from pyinstrument import Profiler
 from starlette.types import ASGIApp, Message
 
 from app.main import create_app
 from app.settings import Settings
 
-DEFAULT = json.dumps({"patient": {"body_mass_kg": 75.0, "height_m": 1.75, "sex": "male"}}).encode()
-#: Each route as (method, path, query, body).
+#: Each route as (method, path, query, body), with the patients bench/http_load.py sends.
 ROUTES: dict[str, tuple[str, str, bytes, bytes]] = {
-    "estimate": ("POST", "/api/v1/estimate", b"", DEFAULT),
-    "batch": ("POST", "/api/v1/estimate/batch", b"", b'{"requests": [' + b",".join([DEFAULT] * 100) + b"]}"),
-    "page": ("GET", "/", b"mass=75&height=175&sex=male&gear=100", b""),
+    "estimate": ("POST", "/api/v1/estimate", b"", json.dumps(DEFAULT).encode()),
+    "batch": ("POST", "/api/v1/estimate/batch", b"", json.dumps({"requests": [DEFAULT] * 100}).encode()),
+    "page": ("GET", "/", PAGE_QUERY.encode(), b""),
     "healthz": ("GET", "/healthz", b"", b""),
 }
 
