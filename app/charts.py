@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from operator import itemgetter
+from itertools import accumulate
 from typing import Final
 
 # Escapes text into SVG; parses nothing.
@@ -37,6 +37,7 @@ def _ticks(lo: float, hi: float, count: int = 5) -> list[float]:
 
 
 def _n(x: float) -> str:
+    """Return ``x`` to one decimal, as every coordinate is written (inline ``:.1f`` where hot)."""
     return f"{x:.1f}"
 
 
@@ -45,15 +46,15 @@ def _label(x: float) -> str:
 
 
 def _line(x1: float, y1: float, x2: float, y2: float, cls: str) -> str:
-    return f'<line x1="{_n(x1)}" y1="{_n(y1)}" x2="{_n(x2)}" y2="{_n(y2)}" class="{cls}"/>'
+    return f'<line x1="{x1:.1f}" y1="{y1:.1f}" x2="{x2:.1f}" y2="{y2:.1f}" class="{cls}"/>'
 
 
 def _text(x: float, y: float, text: str, cls: str = "tick", anchor: str = "start") -> str:
-    return f'<text x="{_n(x)}" y="{_n(y)}" class="{cls}" text-anchor="{anchor}">{escape(text)}</text>'
+    return f'<text x="{x:.1f}" y="{y:.1f}" class="{cls}" text-anchor="{anchor}">{escape(text)}</text>'
 
 
 def _polyline(points: Sequence[tuple[float, float]], cls: str) -> str:
-    return f'<polyline points="{" ".join(f"{_n(x)},{_n(y)}" for x, y in points)}" class="{cls}"/>'
+    return f'<polyline points="{" ".join(f"{x:.1f},{y:.1f}" for x, y in points)}" class="{cls}"/>'
 
 
 def _tenths(values: np.ndarray) -> np.ndarray:
@@ -71,39 +72,58 @@ def _tenths(values: np.ndarray) -> np.ndarray:
     return np.where(tie, below + (error > 0.0), np.rint(product))
 
 
-#: ``"%.1f"`` of every tenth below 1000 (the page's coordinates) as a path writes it: an x as
-#: " Lx," then a y as "y", x at [0, 10000), y at [10000, 20000).
-_PATH_TOKENS: Final = tuple(f" L{i // 10}.{i % 10}," for i in range(10_000)) + tuple(
-    f"{i // 10}.{i % 10}" for i in range(10_000)
-)
+def _words(layout: str) -> tuple[np.ndarray, np.ndarray]:
+    """Return, per tenth below 1000, ``layout`` with ``"%.1f"`` of it as 8 bytes, and which are text.
+
+    ``layout`` holds ``{}`` for the number, which is right-aligned in five bytes; the bytes
+    before the number's first digit (and NUL padding) are marked as not text.
+    """
+    raw = np.array(
+        [list(layout.format(f"{i // 10}.{i % 10}".rjust(5, "\0")).encode()) for i in range(10_000)], np.uint8
+    )
+    return raw.view(np.uint64)[:, 0], (raw != 0).view(np.uint64)[:, 0]
+
+
+#: An x as a path writes it after the first point, " Lx," and a y, "y"; each in 8 bytes.
+_X_WORDS, _X_SHOWN = _words(" L{},")
+_Y_WORDS, _Y_SHOWN = _words("{}\0\0\0")
 
 
 def _paths_data(curves: list[tuple[np.ndarray, np.ndarray]]) -> list[str]:
     """Return each curve's SVG path data, one decimal (``_n``): ``M x,y L x,y ...``, in one pass.
 
     Character for character what ``"%.1f"`` writes: each coordinate rounded to tenths as
-    the format call rounds (:func:`_tenths`) and its text looked up in
-    :data:`_PATH_TOKENS`. A format call per number cost more than the rest of the page's
-    chart (0.2 ms per curve of 257 points). Curves with negative coordinates (or -0.0),
-    coordinates of 1000 or more, or no point take the format call.
+    the format call rounds (:func:`_tenths`), its text gathered as 8 bytes per number from
+    :data:`_X_WORDS` and :data:`_Y_WORDS`, and the bytes that are not text dropped in one
+    mask. A format call per number cost more than the rest of the page's chart (0.2 ms per
+    curve of 257 points). Curves with negative coordinates (or -0.0), coordinates of 1000
+    or more, or no point take the format call.
     """
-    flat = [np.column_stack([xs, ys]).ravel() for xs, ys in curves]
-    values = np.concatenate(flat)
+    sizes = [len(xs) for xs, _ in curves]
+    values = np.concatenate([xs for xs, _ in curves] + [ys for _, ys in curves])
     tenths = _tenths(values)
-    if min(map(len, flat)) < 2 or np.signbit(values).any() or not (tenths < 10_000).all():
-        return [("M%.1f,%.1f" + " L%.1f,%.1f" * (len(v) // 2 - 1)) % tuple(v.tolist()) for v in flat]
+    if min(sizes) < 1 or np.signbit(values).any() or not (tenths < 10_000).all():
+        flat = [np.column_stack([xs, ys]).ravel().tolist() for xs, ys in curves]
+        return [("M%.1f,%.1f" + " L%.1f,%.1f" * (len(v) // 2 - 1)) % tuple(v) for v in flat]
     keys = tenths.astype(np.intp)
-    keys[1::2] += 10_000  # every curve has an even count of numbers: x, y, x, y, ...
-    tokens = itemgetter(*keys.tolist())(_PATH_TOKENS)
-    out, start = [], 0
-    for v in flat:
-        out.append("M" + "".join(tokens[start : start + len(v)])[2:])  # the first " L" is the move "M"
-        start += len(v)
+    x, y = keys[: len(keys) // 2], keys[len(keys) // 2 :]
+    words, shown = np.empty((len(x), 2), np.uint64), np.empty((len(x), 2), np.uint64)
+    words[:, 0], words[:, 1], shown[:, 0], shown[:, 1] = _X_WORDS[x], _Y_WORDS[y], _X_SHOWN[x], _Y_SHOWN[y]
+    chars, keep = words.view(np.uint8).reshape(len(x), 16), shown.view(bool).reshape(len(x), 16)
+    starts = list(accumulate(sizes[:-1], initial=0))
+    chars[starts, 1] = ord("M")  # each curve's first point: "Mx,y", not " Lx,y"
+    keep[starts, 0] = False
+    text = chars[keep].tobytes().decode("ascii")
+    out, at = [], 0
+    for start, size in zip(starts, sizes, strict=True):
+        length = int(np.count_nonzero(keep[start : start + size]))
+        out.append(text[at : at + length])
+        at += length
     return out
 
 
 def _frame(x: float, y: float, w: float, h: float) -> str:
-    return f'<rect x="{_n(x)}" y="{_n(y)}" width="{_n(w)}" height="{_n(h)}" class="frame"/>'
+    return f'<rect x="{x:.1f}" y="{y:.1f}" width="{w:.1f}" height="{h:.1f}" class="frame"/>'
 
 
 def _cell(x: float, y: float, w: float, h: float, grey: int) -> str:
@@ -223,17 +243,18 @@ def posture_figure(
 
         parts.append(f'<g aria-label="{escape(label)}">')
         parts.append(_line(i * cell + 8, base, (i + 1) * cell - 8, base, "floor"))
-        ankle = px(float(g.points[0, 0]), float(g.points[0, 1]))
+        points = g.points.tolist()  # floats: the drawing's arithmetic is scalar
+        ankle = px(*points[0])
         parts.append(_polyline([px(heel_m, 0.0), ankle, px(toe_m, 0.0), px(heel_m, 0.0)], "foot"))
         if g.seat_height_m is not None:
-            hip_x = float(g.points[2, 0])
+            hip_x = points[2][0]
             (x0, y0), (x1, _) = px(hip_x - 0.25, g.seat_height_m), px(hip_x + 0.25, g.seat_height_m)
             size = f'width="{_n(x1 - x0)}" height="{_n(base - y0)}"'
             parts.append(f'<rect x="{_n(x0)}" y="{_n(y0)}" {size} class="chair"/>')
-        body = [px(float(x), float(z)) for x, z in g.points]
+        body = [px(x, z) for x, z in points]
         parts.append(_polyline(body, "limb"))
-        parts.extend(f'<circle cx="{_n(x)}" cy="{_n(y)}" r="3.5" class="joint"/>' for x, y in body[:3])
-        cx, cy = px(float(g.com[0]), float(g.com[1]))
+        parts.extend(f'<circle cx="{x:.1f}" cy="{y:.1f}" r="3.5" class="joint"/>' for x, y in body[:3])
+        cx, cy = px(*g.com.tolist())
         parts.append(f'<circle cx="{_n(cx)}" cy="{_n(cy)}" r="6" class="com"/>')
         parts.append(f'<path d="M{_n(cx - 6)},{_n(cy)} h12 M{_n(cx)},{_n(cy - 6)} v12" class="com-cross"/>')
         if g.cop_m is not None:
