@@ -47,19 +47,34 @@ def error(context: Any, name: str) -> Markup:
     return Markup(_error(name, context["form"].errors.get(name)))  # nosec B704: escaped in _error
 
 
-@pass_context
-def number(
-    context: Any, name: str, label: str, unit: str = "", hint: str = "", placeholder: str = ""
-) -> Markup:
-    """Return a labelled text input for a number, with its hint and any error."""
-    form = context["form"]
-    message, value = form.errors.get(name), form.values.get(name)
+@lru_cache(maxsize=256)
+def _valid_field(name: str, label: str, unit: str, hint: str) -> tuple[str, str]:
+    """Return a field's markup without an error, before its value and after its placeholder; cached.
+
+    Only the template's own words: the value and the placeholder (a table value for this
+    patient) go between the two parts at each call and are not kept.
+    """
     n = _text(name)
     unit_html = f' <span class="unit">[{_text(unit)}]</span>' if unit else ""
-    placeholder_html = f' placeholder="{escape(placeholder)}"' if placeholder else ""
     hint_html = f'<p class="hint">{_text(hint)}</p>' if hint else ""
-    return Markup(  # nosec B704: every interpolated value is escaped above
-        f'<div class="field{" invalid" if message else ""}">\n'
+    return (
+        f'<div class="field">\n    <label for="{n}">{_text(label)}{unit_html}</label>\n'
+        f'    <input type="text" inputmode="decimal" id="{n}" name="{n}" value="',
+        f">{hint_html}\n    \n  </div>",
+    )
+
+
+def _number(form: Any, name: str, label: str, unit: str, hint: str, placeholder: str) -> str:
+    message, value = form.errors.get(name), form.values.get(name)
+    placeholder_html = f' placeholder="{escape(placeholder)}"' if placeholder else ""
+    if not message:
+        head, tail = _valid_field(name, label, unit, hint)
+        return f'{head}{escape(value) if value else ""}"{placeholder_html}{tail}'
+    n = _text(name)
+    unit_html = f' <span class="unit">[{_text(unit)}]</span>' if unit else ""
+    hint_html = f'<p class="hint">{_text(hint)}</p>' if hint else ""
+    return (
+        f'<div class="field invalid">\n'
         f'    <label for="{n}">{_text(label)}{unit_html}</label>\n'
         f'    <input type="text" inputmode="decimal" id="{n}" name="{n}" '
         f'value="{escape(value) if value else ""}"{placeholder_html}{_described(name, message)}>'
@@ -68,27 +83,51 @@ def number(
 
 
 @pass_context
+def number(
+    context: Any, name: str, label: str, unit: str = "", hint: str = "", placeholder: str = ""
+) -> Markup:
+    """Return a labelled text input for a number, with its hint and any error."""
+    return Markup(_number(context["form"], name, label, unit, hint, placeholder))  # nosec B704: escaped
+
+
+@pass_context
 def numbers(context: Any, fields: Iterable[Any], placeholders: Mapping[str, str] | None = None) -> Markup:
     """Return :func:`number` of each field (``name``, ``label``, ``unit``), one per line.
 
     A grid of them in one call: the template's loop of calls cost a call and an escape each.
     """
-    shown = placeholders or {}
-    lines = (number(context, f.name, f.label, f.unit, placeholder=shown.get(f.name, "")) for f in fields)
-    return Markup("".join(f"\n      {line}" for line in lines))  # nosec B704: number() escapes every value
+    form, shown = context["form"], placeholders or {}
+    lines = (_number(form, f.name, f.label, f.unit, "", shown.get(f.name, "")) for f in fields)
+    return Markup("".join(f"\n      {line}" for line in lines))  # nosec B704: _number() escapes every value
 
 
 @pass_context
 def radios(context: Any, name: str, legend: str, options: Iterable[tuple[str, str]]) -> Markup:
     """Return a fieldset of radio buttons, the chosen value checked, with any error."""
     form = context["form"]
-    message, chosen, n = form.errors.get(name), form.values.get(name), _text(name)
+    message, chosen, options = form.errors.get(name), form.values.get(name), tuple(options)
+    checked = next((i for i, (value, _) in enumerate(options) if value == chosen), -1)
+    if not message:
+        return Markup(_valid_radios(name, legend, options, checked))  # nosec B704: escaped in _radios
+    return Markup(_radios(name, legend, options, checked, message))  # nosec B704: escaped in _radios
+
+
+def _radios(
+    name: str, legend: str, options: tuple[tuple[str, str], ...], checked: int, message: str | None
+) -> str:
+    n = _text(name)
     buttons = "".join(
         f'\n    <label class="option"><input type="radio" name="{n}" value="{_text(value)}"'
-        f"{' checked' if chosen == value else ''}> {_text(text)}</label>"
-        for value, text in options
+        f"{' checked' if i == checked else ''}> {_text(text)}</label>"
+        for i, (value, text) in enumerate(options)
     )
-    return Markup(  # nosec B704: every interpolated value is escaped above
+    return (
         f'<fieldset class="choice{" invalid" if message else ""}"{_described(name, message)}>\n'
         f"    <legend>{_text(legend)}</legend>{buttons}\n    {_error(name, message)}\n  </fieldset>"
     )
+
+
+@lru_cache(maxsize=128)
+def _valid_radios(name: str, legend: str, options: tuple[tuple[str, str], ...], checked: int) -> str:
+    """Return :func:`_radios` without an error; cached: the template's words and which is checked."""
+    return _radios(name, legend, options, checked, None)
