@@ -126,16 +126,13 @@ class UnitPendulums:
 
     Attributes
     ----------
-    ankle, tip, sip : ndarray (2, n)
-        Rows a and b of the three-link ankle moment, the TIP and the SIP moment, per M g H. [-]
-    leg : ndarray (2, n)
-        Rows a and b of the TIP's leg force, per M g. [-]
+    a, b : ndarray (4, n)
+        The lines' a and b, in rows: the three-link ankle moment, the TIP's and the SIP's
+        ankle moment (per M g H), and the TIP's leg force (per M g). [-]
     """
 
-    ankle: FloatArray
-    tip: FloatArray
-    sip: FloatArray
-    leg: FloatArray
+    a: FloatArray
+    b: FloatArray
 
 
 @lru_cache(maxsize=64)
@@ -152,26 +149,25 @@ def unit_pendulums(unit: UnitRise) -> UnitPendulums:
     theta_ss = np.gradient(np.gradient(theta, ds, edge_order=2), ds, edge_order=2)
     length = float(np.mean(distance))
     return UnitPendulums(
-        ankle=np.stack([ph.gravity[:, 0], ph.inertial[:, 0]]),
-        tip=np.stack([mass * x, x * f[:, 1] - z * f[:, 0]]),
-        sip=np.stack([mass * length * np.sin(theta), -mass * length**2 * theta_ss]),
-        leg=np.stack([mass * z / distance, (f[:, 0] * x + f[:, 1] * z) / distance]),
+        a=np.stack([ph.gravity[:, 0], mass * x, mass * length * np.sin(theta), mass * z / distance]),
+        b=np.stack(
+            [
+                ph.inertial[:, 0],
+                x * f[:, 1] - z * f[:, 0],
+                -mass * length**2 * theta_ss,
+                (f[:, 0] * x + f[:, 1] * z) / distance,
+            ]
+        ),
     )
 
 
 def compare_scaled(scenario: Scenario) -> SimplerModels:
     """Return :func:`compare` for a modelled ``scenario`` (its unit rise scaled), from its lines."""
     lines = unit_pendulums(scenario.unit)
-    lam = scenario.lam(2)
+    values = lines.a + scenario.lam(2) * lines.b  # all four at once: (4, n)
+    ankle, tip, sip = np.abs(values[:3]).max(axis=1).tolist()
     weight = scenario.body_mass_kg * scenario.gravity
     weight_height = weight * scenario.height_m
-
-    def largest(rows: FloatArray) -> float:
-        return float(np.max(np.abs(rows[0] + lam * rows[1])))
-
     return _beside(
-        weight_height * largest(lines.ankle),
-        weight_height * largest(lines.tip),
-        weight_height * largest(lines.sip),
-        weight * float(np.max(lines.leg[0] + lam * lines.leg[1])),
+        weight_height * ankle, weight_height * tip, weight_height * sip, weight * float(values[3].max())
     )
