@@ -775,11 +775,14 @@ class PostureGeometry:
 def posture_geometry(result: Estimate) -> dict[str, PostureGeometry]:
     """Return the seated, seat-off and standing postures at the patient's proportions."""
     sc = result.scenario
-    chain = sc.chain
     lift = np.array([0.0, sc.body.foot.ankle_height_m])
-    q = np.stack([sc.seated.q, sc.seat_off.q, sc.standing.q])
-    points = joint_positions(chain, q) + lift
-    com = centre_of_mass(chain, q) + lift
+    if isinstance(result, RecordedEstimate):  # its own postures: no unit rise is built for them
+        q = np.stack([sc.seated.q, sc.seat_off.q, sc.standing.q])
+        points, com = joint_positions(sc.chain, q), centre_of_mass(sc.chain, q)
+    else:  # the unit rise's, derived once per kind, scaled to this height
+        unit_points, unit_com = sc.unit.postures
+        points, com = unit_points * sc.height_m, unit_com * sc.height_m
+    points, com = points + lift, com + lift
     seat_gap = HIP_ABOVE_SEAT_PER_H * sc.height_m
     return {
         "seated": PostureGeometry(points[0], com[0], None, float(points[0, 2, 1] - seat_gap)),

@@ -44,9 +44,11 @@ from estimator.dynamics import (
     STANDARD_GRAVITY,
     Chain,
     FloatArray,
+    centre_of_mass,
     floor_force,
     gravity_moments,
     joint_moments,
+    joint_positions,
 )
 from estimator.posture import Posture
 from estimator.trajectory import PEAK_SPEED_FACTOR, Samples, minimum_jerk
@@ -168,6 +170,15 @@ class UnitRise:
     def link_mass(self) -> float:
         """Mass of the three links per kg of body mass. [-]"""
         return float(self.chain.total_mass)
+
+    @cached_property
+    def postures(self) -> tuple[FloatArray, FloatArray]:
+        """Seated, seat-off and standing per m of height, relative to the ankle (once per unit rise).
+
+        Returns (ankle, knee, hip and the HAT's top end (3, 4, 2); centre of mass (3, 2)). [-]
+        """
+        q = np.stack([self.phases[0].start.q, self.phases[0].end.q, self.phases[1].end.q])
+        return joint_positions(self.chain, q), centre_of_mass(self.chain, q)
 
     def phase(self, number: int) -> UnitPhase:
         """Return phase 1 or 2."""

@@ -10,6 +10,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from estimator.anthropometry import Body  # the segments' data only
+
 FloatArray = NDArray[np.float64]
 
 
@@ -79,3 +81,35 @@ def newton_euler(
     # Counter-clockwise on the upper link is plantarflexion at the ankle and hip extension;
     # knee extension turns the thigh clockwise.
     return np.stack([moments_ccw[0], -moments_ccw[1], moments_ccw[2]], axis=-1)
+
+
+def posture_points(
+    lengths: list[float], masses: list[float], from_lower: list[float], lift: float, q: FloatArray
+) -> tuple[list[tuple[float, float]], tuple[float, float]]:
+    """Return a posture's ankle, knee, hip and HAT top, and the links' centre of mass, summed by hand.
+
+    Links shank, thigh, HAT (both legs' masses), each with its centre of mass ``from_lower``
+    above its lower joint; tilts from the vertical: shank, shank + thigh, their sum + HAT,
+    knee flexion tilting the thigh back. x forward from the ankle, z up from the floor
+    (the ankle ``lift`` above it). [m]
+    """
+    ankle, knee, hip = q
+    tilt = [ankle, ankle - knee, ankle - knee + hip]
+    x, z, points, moment_x, moment_z = 0.0, lift, [(0.0, lift)], 0.0, 0.0
+    for length, mass, com, phi in zip(lengths, masses, from_lower, tilt, strict=True):
+        moment_x += mass * (x + com * np.sin(phi))
+        moment_z += mass * (z + com * np.cos(phi))
+        x, z = x + length * np.sin(phi), z + length * np.cos(phi)
+        points.append((x, z))
+    return points, (moment_x / sum(masses), moment_z / sum(masses))
+
+
+def body_links(body: Body) -> tuple[list[float], list[float], list[float], float]:
+    """Return :func:`posture_points`' lengths, masses, centres of mass and lift of a ``Body``."""
+    shank, thigh, hat = body.shank, body.thigh, body.hat
+    return (
+        [shank.length_m, thigh.length_m, hat.length_m],
+        [2.0 * shank.mass_kg, 2.0 * thigh.mass_kg, hat.mass_kg],
+        [shank.length_m - shank.com_m, thigh.length_m - thigh.com_m, hat.com_m],
+        body.foot.ankle_height_m,
+    )

@@ -19,7 +19,7 @@ from estimator.estimate import (
     profile,
 )
 from estimator.rise import PROFILE_STRIDE
-from tests.reference import newton_euler
+from tests.reference import body_links, newton_euler, posture_points
 
 
 @pytest.mark.parametrize(
@@ -101,30 +101,15 @@ def test_profile_read_from_the_unit_rise_equals_the_phases_sampled(patient: dict
     ],
 )
 def test_posture_geometry_is_the_patients_own_body(request_: Request) -> None:
-    # Drawn from the unit chain scaled by H; the reference sums the patient's own segment
-    # lengths by hand (tilts from the vertical: shank, shank + thigh, their sum + hat, with
-    # knee flexion tilting the thigh back) and takes the mass-weighted mean for the CoM.
+    # Drawn from the unit rise's postures scaled by H; the reference sums the patient's own
+    # segment lengths by hand and takes the mass-weighted mean for the CoM.
     result = estimate(request_)
     body, sc = result.body, result.scenario
-    lengths = [body.shank.length_m, body.thigh.length_m, body.hat.length_m]
-    masses = [2.0 * body.shank.mass_kg, 2.0 * body.thigh.mass_kg, body.hat.mass_kg]
-    from_lower = [
-        body.shank.length_m - body.shank.com_m,
-        body.thigh.length_m - body.thigh.com_m,
-        body.hat.com_m,
-    ]
-    lift = body.foot.ankle_height_m
+    lengths, masses, from_lower, lift = body_links(body)
     for name, posture in posture_geometry(result).items():
-        ankle, knee, hip = getattr(sc, name).q
-        tilt = [ankle, ankle - knee, ankle - knee + hip]
-        x, z, points, moment_x, moment_z = 0.0, lift, [(0.0, lift)], 0.0, 0.0
-        for length, mass, com, phi in zip(lengths, masses, from_lower, tilt, strict=True):
-            moment_x += mass * (x + com * np.sin(phi))
-            moment_z += mass * (z + com * np.cos(phi))
-            x, z = x + length * np.sin(phi), z + length * np.cos(phi)
-            points.append((x, z))
+        points, com = posture_points(lengths, masses, from_lower, lift, getattr(sc, name).q)
         np.testing.assert_allclose(posture.points, points, rtol=0, atol=1e-12)
-        np.testing.assert_allclose(posture.com, [moment_x / sum(masses), moment_z / sum(masses)], atol=1e-12)
+        np.testing.assert_allclose(posture.com, com, atol=1e-12)
     standing = posture_geometry(result)["standing"]
     assert standing.points[:, 0] == pytest.approx(0.0, abs=1e-12)  # upright: all above the ankle
     assert standing.points[3, 1] == pytest.approx(lift + sum(lengths), rel=1e-12)

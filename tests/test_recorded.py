@@ -13,12 +13,13 @@ from app.schemas import EstimateRequest
 from app.service import to_domain
 from estimator.dynamics import Chain, floor_force, joint_moments
 from estimator.errors import InputError
-from estimator.estimate import Estimate, Request, estimate, estimate_recorded
+from estimator.estimate import Estimate, Request, estimate, estimate_recorded, posture_geometry
 from estimator.export import to_mot
 from estimator.recorded import Recording, detect_seat_off, read_csv, read_mot, smooth
 from estimator.rise import JOINTS, Phase
 from estimator.simple_models import compare, compare_scaled, single_pendulum, tip
 from estimator.trajectory import Samples
+from tests.reference import body_links, posture_points
 
 PATIENT = Request(75.0, 1.75, "male")
 HEADER = "time_s,ankle_dorsiflexion_deg,knee_flexion_deg,hip_flexion_deg"
@@ -85,6 +86,18 @@ def test_tilts_and_opensim_motion_read_the_same(modelled: Estimate) -> None:
     mot = read_mot(to_mot(modelled))  # our own export, read back
     from_mot = estimate_recorded(PATIENT, mot, seat_off_time_s=0.7)
     assert max(_errors(from_mot, modelled).values()) < 5e-3
+
+
+def test_posture_geometry_of_a_recording_is_its_own_postures(modelled: Estimate) -> None:
+    # A recording has no unit rise: its postures are drawn from the patient's chain directly.
+    recorded = estimate_recorded(PATIENT, read_csv(_csv(modelled)), seat_off_time_s=0.7)
+    sc = recorded.scenario
+    lengths, masses, from_lower, lift = body_links(recorded.body)
+    for name, posture in posture_geometry(recorded).items():
+        points, com = posture_points(lengths, masses, from_lower, lift, getattr(sc, name).q)
+        np.testing.assert_allclose(posture.points, points, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(posture.com, com, atol=1e-12)
+    assert recorded.scenario.__dict__.get("unit") is None  # and none was built for the drawing
 
 
 def test_filter_and_derivatives_on_a_known_signal() -> None:
