@@ -112,7 +112,7 @@ def server_times(count: int = 100) -> None:
     page_ms, api_ms, same_ms = (statistics.median(found[k]) for k in labels)
     print(
         f"server     result page with pictures {page_ms:.2f} ms, API estimate {api_ms:.2f} ms (ratio "
-        f"{page_ms / api_ms:.1f}); API estimate with the page's profile and simpler models "
+        f"{page_ms / api_ms:.2f}); API estimate with the page's profile and simpler models "
         f"{same_ms:.2f} ms (ratio {page_ms / same_ms:.1f}); medians of the server's access log, "
         "requests taking turns"
     )
