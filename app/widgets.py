@@ -48,36 +48,28 @@ def error(context: Any, name: str) -> Markup:
 
 
 @lru_cache(maxsize=256)
-def _valid_field(name: str, label: str, unit: str, hint: str) -> tuple[str, str]:
-    """Return a field's markup without an error, before its value and after its placeholder; cached.
+def _field_words(name: str, label: str, unit: str, hint: str) -> tuple[str, str, str]:
+    """Return a field's label, its input up to the value, and its hint, as markup; cached.
 
-    Only the template's own words: the value and the placeholder (a table value for this
-    patient) go between the two parts at each call and are not kept.
+    Only the template's own words: the value, the placeholder (a table value for this
+    patient) and any error go in at each call and are not kept.
     """
     n = _text(name)
     unit_html = f' <span class="unit">[{_text(unit)}]</span>' if unit else ""
-    hint_html = f'<p class="hint">{_text(hint)}</p>' if hint else ""
     return (
-        f'<div class="field">\n    <label for="{n}">{_text(label)}{unit_html}</label>\n'
-        f'    <input type="text" inputmode="decimal" id="{n}" name="{n}" value="',
-        f">{hint_html}\n    \n  </div>",
+        f'<label for="{n}">{_text(label)}{unit_html}</label>',
+        f'<input type="text" inputmode="decimal" id="{n}" name="{n}" value="',
+        f'<p class="hint">{_text(hint)}</p>' if hint else "",
     )
 
 
 def _number(form: Any, name: str, label: str, unit: str, hint: str, placeholder: str) -> str:
     message, value = form.errors.get(name), form.values.get(name)
+    label_html, input_html, hint_html = _field_words(name, label, unit, hint)
     placeholder_html = f' placeholder="{escape(placeholder)}"' if placeholder else ""
-    if not message:
-        head, tail = _valid_field(name, label, unit, hint)
-        return f'{head}{escape(value) if value else ""}"{placeholder_html}{tail}'
-    n = _text(name)
-    unit_html = f' <span class="unit">[{_text(unit)}]</span>' if unit else ""
-    hint_html = f'<p class="hint">{_text(hint)}</p>' if hint else ""
     return (
-        f'<div class="field invalid">\n'
-        f'    <label for="{n}">{_text(label)}{unit_html}</label>\n'
-        f'    <input type="text" inputmode="decimal" id="{n}" name="{n}" '
-        f'value="{escape(value) if value else ""}"{placeholder_html}{_described(name, message)}>'
+        f'<div class="field{" invalid" if message else ""}">\n    {label_html}\n    {input_html}'
+        f'{escape(value) if value else ""}"{placeholder_html}{_described(name, message)}>'
         f"{hint_html}\n    {_error(name, message)}\n  </div>"
     )
 

@@ -19,7 +19,7 @@ def _sex(form: Form) -> str:
 def _cached_arguments() -> set[object]:
     """Every argument held by the widgets' caches (an lru_cache's dict is among its referents)."""
     found: set[object] = set()
-    for cached in (widgets._text, widgets._valid_field, widgets._valid_radios):
+    for cached in (widgets._text, widgets._field_words, widgets._valid_radios):
         for ref in gc.get_referents(cached):
             if isinstance(ref, dict):
                 for key in ref:
