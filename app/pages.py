@@ -23,7 +23,7 @@ from app import charts, forms, tables
 from app.downloads import attachment, profile_csv
 from app.problems import MEDIA_TYPE, FieldProblem, invalid
 from app.schemas import EstimateRequest, Patient
-from app.service import PageResult, page, profile_of, segments_of
+from app.service import PageResult, page, profile_of, table_segments
 from app.templating import TEMPLATES
 from estimator import __version__
 from estimator.closed_form import DURATION_RANGE_S, HEIGHT_RANGE_M
@@ -56,15 +56,15 @@ def _solve(form: forms.Form, downloads: bool = False) -> tuple[EstimateRequest |
         return request, None
 
 
+#: Each advanced segment field's name and where its value is in the contract's segments.
+_SEGMENT_KEYS: Final = tuple((f.name, *f.path.split(".")[1:]) for f in forms.SEGMENT_FIELDS)
+
+
 def _placeholders(request: EstimateRequest | None) -> dict[str, str]:
     """Return the table value behind each advanced field, for this patient if known."""
     patient = request.patient if request is not None else Patient.model_validate(PLACEHOLDER_PATIENT)
-    segments = segments_of(patient)
-    out = {}
-    for f in forms.SEGMENT_FIELDS:
-        _, seg, key = f.path.split(".")
-        out[f.name] = f"{getattr(getattr(segments, seg), key):.4g}"
-    return out
+    segments = table_segments(patient)
+    return {name: f"{segments[seg][key]:.4g}" for name, seg, key in _SEGMENT_KEYS}
 
 
 #: The changes the "if the patient were different" table shows: key, label, step in the key's unit.

@@ -384,8 +384,12 @@ def to_json(data: object) -> bytes:
 
 def segments_of(patient: Patient) -> SegmentsOut:
     """Return the table segments the model assumes for ``patient``."""
-    body = table_body(patient.anthropometry, patient.body_mass_kg, patient.height_m, patient.sex)
-    return SegmentsOut.model_validate(_segments(body))
+    return SegmentsOut.model_validate(table_segments(patient))
+
+
+def table_segments(patient: Patient) -> Document:
+    """Return :func:`segments_of` as the contract's plain document, not validated again."""
+    return _segments(table_body(patient.anthropometry, patient.body_mass_kg, patient.height_m, patient.sex))
 
 
 def run(req: EstimateRequest) -> EstimateResponse:
