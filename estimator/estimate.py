@@ -699,23 +699,14 @@ def profile(result: Estimate) -> Profile:
     A modelled rise is read from its unit rise at those instants alone (the same values as
     :func:`estimator.rise.phases` there, without the whole grid); a recorded one from its phases.
     """
-    stride = PROFILE_STRIDE
-
-    def keep(number: int, n: int) -> slice:
-        return slice(0, n - 1 if number == 1 else n, stride)  # seat-off once: in phase 2
-
-    sampled: list[tuple[FloatArray, FloatArray, FloatArray]] = []
-    if isinstance(result, RecordedEstimate):
-        for ph in result.phases:
-            k = keep(ph.number, len(ph.time_s))
-            sampled.append((ph.time_s[k], ph.samples.q[k], ph.moment[k]))
-    else:
-        sc = result.scenario
-        for unit in sc.unit.phases:
-            k = keep(unit.number, len(unit.s))
-            _, _, duration = sc.endpoints(unit.number)
-            time_s = sc.start_time_s(unit.number) + unit.s[k] * duration
-            sampled.append((time_s, unit.motion.q[k], sc.moment(unit, k)))
+    if not isinstance(result, RecordedEstimate):
+        return _modelled_profile(result)
+    sampled = []
+    for ph in result.phases:
+        k = slice(
+            0, len(ph.time_s) - 1 if ph.number == 1 else len(ph.time_s), PROFILE_STRIDE
+        )  # seat-off once
+        sampled.append((ph.time_s[k], ph.samples.q[k], ph.moment[k]))
     (t1, q1, m1), (t2, q2, m2) = sampled
     m1 = np.where(np.array(LOADED[1]), m1, np.nan)
     return Profile(
@@ -724,6 +715,24 @@ def profile(result: Estimate) -> Profile:
         angles_deg=np.degrees(np.concatenate([q1, q2])),
         moment_nm=np.concatenate([m1, m2]),
         cop_m=np.concatenate([np.full(len(t1), np.nan), result.balance.cop_m]),
+    )
+
+
+def _modelled_profile(result: Estimate) -> Profile:
+    """Return :func:`profile` of a modelled rise: its unit rise's sampled lines, scaled."""
+    sc = result.scenario
+    unit = sc.unit.profile
+    times, moments = [], []
+    for number, s, a, b in zip((1, 2), unit.s, unit.gravity, unit.inertial, strict=True):
+        _, _, duration = sc.endpoints(number)
+        times.append(sc.start_time_s(number) + s * duration)
+        moments.append(sc.scaled(number, a, b))
+    return Profile(
+        time_s=np.concatenate(times),
+        phase=unit.phase,
+        angles_deg=unit.angles_deg,
+        moment_nm=np.concatenate(moments),
+        cop_m=np.concatenate([np.full(len(times[0]), np.nan), result.balance.cop_m]),
     )
 
 

@@ -148,6 +148,30 @@ class _Constants:
     speed: FloatArray  # peak speed times T, zero where unloaded [deg]
 
 
+@dataclass(frozen=True)
+class UnitProfile:
+    """A unit rise every PROFILE_STRIDE-th grid instant, seat-off once (in phase 2); read-only.
+
+    Attributes
+    ----------
+    s : tuple of ndarray
+        Each phase's normalised instants. [-]
+    phase : ndarray (n,)
+        1.0 or 2.0 per instant, both phases in turn.
+    angles_deg : ndarray (n, 3)
+        Ankle dorsiflexion, knee flexion, hip flexion. [deg]
+    gravity, inertial : tuple of ndarray (n_i, 3)
+        Each phase's a and b of the joint moments (see :class:`UnitPhase`); NaN where a
+        joint is not loaded (ankle and knee in phase 1). [-]
+    """
+
+    s: tuple[FloatArray, FloatArray]
+    phase: FloatArray
+    angles_deg: FloatArray
+    gravity: tuple[FloatArray, FloatArray]
+    inertial: tuple[FloatArray, FloatArray]
+
+
 @dataclass(frozen=True, eq=False)
 class UnitRise:
     """Both phases of a unit body through one posture set (see the module notes); by identity.
@@ -179,6 +203,25 @@ class UnitRise:
         """
         q = np.stack([self.phases[0].start.q, self.phases[0].end.q, self.phases[1].end.q])
         return joint_positions(self.chain, q), centre_of_mass(self.chain, q)
+
+    @cached_property
+    def profile(self) -> UnitProfile:
+        """The rise every PROFILE_STRIDE-th instant, as :func:`estimator.estimate.profile` shows it (once)."""
+        first, second = self.phases
+        cut1 = slice(0, len(first.s) - 1, PROFILE_STRIDE)  # seat-off once: in phase 2
+        cut2 = slice(0, len(second.s), PROFILE_STRIDE)
+        unloaded = np.where(np.array(LOADED[1]), 1.0, np.nan)  # ankle and knee in phase 1
+        s1, s2 = first.s[cut1], second.s[cut2]
+        out = UnitProfile(
+            s=(s1, s2),
+            phase=np.concatenate([np.full(len(s1), 1.0), np.full(len(s2), 2.0)]),
+            angles_deg=np.degrees(np.concatenate([first.motion.q[cut1], second.motion.q[cut2]])),
+            gravity=(first.gravity[cut1] * unloaded, second.gravity[cut2].copy()),
+            inertial=(first.inertial[cut1] * unloaded, second.inertial[cut2].copy()),
+        )
+        for array in (*out.s, out.phase, out.angles_deg, *out.gravity, *out.inertial):
+            array.flags.writeable = False  # shared by every patient of the kind
+        return out
 
     def phase(self, number: int) -> UnitPhase:
         """Return phase 1 or 2."""
@@ -401,8 +444,12 @@ class Scenario:
 
         Net joint moments, both legs. [N*m], (m, 3)
         """
+        return self.scaled(ph.number, ph.gravity[at], ph.inertial[at])
+
+    def scaled(self, phase: int, a: FloatArray, b: FloatArray) -> FloatArray:
+        """Return lines ``a + lambda b`` of a unit phase scaled to this patient: M g H (a + lambda b)."""
         weight = self.body_mass_kg * self.gravity
-        return np.asarray(weight * self.height_m * (ph.gravity[at] + self.lam(ph.number) * ph.inertial[at]))
+        return np.asarray(weight * self.height_m * (a + self.lam(phase) * b))
 
     def start_time_s(self, phase: int) -> float:
         """Return when ``phase`` starts, counted from the start of phase 1. [s]"""

@@ -93,6 +93,19 @@ def test_profile_read_from_the_unit_rise_equals_the_phases_sampled(patient: dict
     assert np.isnan(p.moment_nm[: len(one.time_s[k1]), :2]).all()  # ankle and knee unloaded while seated
 
 
+def test_profiles_of_one_kind_share_only_read_only_arrays() -> None:
+    # Angles and phases are the unit rise's, read once per kind: no patient may change them.
+    one, other = (profile(estimate(Request(m, 1.75, "male"))) for m in (75.0, 96.0))
+    assert one.angles_deg is other.angles_deg
+    assert one.phase is other.phase
+    for shared in (one.angles_deg, one.phase):
+        with pytest.raises(ValueError, match="read-only"):
+            shared[0] = 0.0
+    assert not np.shares_memory(one.moment_nm, other.moment_nm)
+    assert one.moment_nm.flags.writeable
+    assert one.time_s.flags.writeable
+
+
 @pytest.mark.parametrize(
     "request_",
     [
