@@ -12,6 +12,7 @@ from typing import Annotated, Any, Final, Literal, TypeVar
 from fastapi import APIRouter, Depends, File, Form, HTTPException, Query, Request, Response, UploadFile
 from fastapi.exceptions import RequestValidationError
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from starlette.requests import ClientDisconnect
 
 from app.coalescer import Coalescer
 from app.downloads import EXPORTS, attachment, profile_csv
@@ -91,10 +92,20 @@ async def read_body(request: Request, model: type[Body]) -> Body:
     """Return the request's JSON body validated as ``model`` in one pass from its bytes.
 
     The hot route's own parser: pydantic reads the bytes directly instead of the framework
-    decoding JSON to Python objects and validating those. Errors are the framework's.
+    decoding JSON to Python objects and validating those. Errors are the framework's. The
+    bytes come from the ASGI messages as ``Request.body()`` joins them, without its
+    stream's async generator and hooks (10-15 us of a request, bench/request_profile.py).
     """
+    chunks = []
+    while True:
+        message = await request.receive()
+        if message["type"] == "http.disconnect":
+            raise ClientDisconnect
+        chunks.append(message.get("body", b""))
+        if not message.get("more_body", False):
+            break
     try:
-        return model.model_validate_json(await request.body())
+        return model.model_validate_json(b"".join(chunks))
     except ValidationError as exc:
         errors = [{**error, "loc": ("body", *error["loc"])} for error in exc.errors()]
         raise RequestValidationError(errors) from None
