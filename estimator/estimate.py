@@ -703,9 +703,8 @@ def profile(result: Estimate) -> Profile:
         return _modelled_profile(result)
     sampled = []
     for ph in result.phases:
-        k = slice(
-            0, len(ph.time_s) - 1 if ph.number == 1 else len(ph.time_s), PROFILE_STRIDE
-        )  # seat-off once
+        end = len(ph.time_s) - 1 if ph.number == 1 else len(ph.time_s)  # seat-off once: in phase 2
+        k = slice(0, end, PROFILE_STRIDE)
         sampled.append((ph.time_s[k], ph.samples.q[k], ph.moment[k]))
     (t1, q1, m1), (t2, q2, m2) = sampled
     m1 = np.where(np.array(LOADED[1]), m1, np.nan)
