@@ -57,6 +57,7 @@ from estimator.rise import (
     UnitRise,
     cop_track,
     phases,
+    profile_instants,
     summarise,
     unit_rise,
 )
@@ -701,12 +702,10 @@ def profile(result: Estimate) -> Profile:
     """
     if not isinstance(result, RecordedEstimate):
         return _modelled_profile(result)
-    sampled = []
-    for ph in result.phases:
-        end = len(ph.time_s) - 1 if ph.number == 1 else len(ph.time_s)  # seat-off once: in phase 2
-        k = slice(0, end, PROFILE_STRIDE)
-        sampled.append((ph.time_s[k], ph.samples.q[k], ph.moment[k]))
-    (t1, q1, m1), (t2, q2, m2) = sampled
+    one, two = result.phases
+    k1, k2 = profile_instants(len(one.time_s), len(two.time_s))
+    t1, q1, m1 = one.time_s[k1], one.samples.q[k1], one.moment[k1]
+    t2, q2, m2 = two.time_s[k2], two.samples.q[k2], two.moment[k2]
     m1 = np.where(np.array(LOADED[1]), m1, np.nan)
     return Profile(
         time_s=np.concatenate([t1, t2]),

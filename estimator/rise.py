@@ -64,6 +64,16 @@ GRID_POINTS: Final = 1025
 PROFILE_STRIDE: Final = 8
 #: The centre-of-pressure track's instants, and the grid instants between two of them.
 _TRACK: Final = slice(0, None, PROFILE_STRIDE)
+
+
+def profile_instants(n1: int, n2: int) -> tuple[slice, slice]:
+    """Return the profile's instants in phases of ``n1`` and ``n2``: every PROFILE_STRIDE-th.
+
+    Seat-off, phase 1's last instant and phase 2's first, appears once: in phase 2.
+    """
+    return slice(0, n1 - 1, PROFILE_STRIDE), slice(0, n2, PROFILE_STRIDE)
+
+
 _WINDOW: Final = np.arange(-PROFILE_STRIDE, PROFILE_STRIDE + 1)
 _AROUND: Final = np.array([-1, 0, 1])
 #: Signs that make the minimum the largest of -x, the maximum the largest of x: (2, 1, 1).
@@ -208,8 +218,7 @@ class UnitRise:
     def profile(self) -> UnitProfile:
         """The rise every PROFILE_STRIDE-th instant, as :func:`estimator.estimate.profile` shows it (once)."""
         first, second = self.phases
-        cut1 = slice(0, len(first.s) - 1, PROFILE_STRIDE)  # seat-off once: in phase 2
-        cut2 = slice(0, len(second.s), PROFILE_STRIDE)
+        cut1, cut2 = profile_instants(len(first.s), len(second.s))
         unloaded = np.where(np.array(LOADED[1]), 1.0, np.nan)  # ankle and knee in phase 1
         s1, s2 = first.s[cut1], second.s[cut2]
         out = UnitProfile(
