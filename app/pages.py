@@ -13,7 +13,9 @@ bench`). The API's estimate runs on the loop for the same reason; the long sizin
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from datetime import UTC, datetime
+from types import MappingProxyType
 from typing import Any, Final
 
 from fastapi import APIRouter, Request, Response
@@ -60,11 +62,18 @@ def _solve(form: forms.Form, downloads: bool = False) -> tuple[EstimateRequest |
 _SEGMENT_KEYS: Final = tuple((f.name, *f.path.split(".")[1:]) for f in forms.SEGMENT_FIELDS)
 
 
-def _placeholders(request: EstimateRequest | None) -> dict[str, str]:
+def _placeholders(request: EstimateRequest | None) -> Mapping[str, str]:
     """Return the table value behind each advanced field, for this patient if known."""
-    patient = request.patient if request is not None else Patient.model_validate(PLACEHOLDER_PATIENT)
+    return _BLANK_PLACEHOLDERS if request is None else _table_values(request.patient)
+
+
+def _table_values(patient: Patient) -> dict[str, str]:
     segments = table_segments(patient)
     return {name: f"{segments[seg][key]:.4g}" for name, seg, key in _SEGMENT_KEYS}
+
+
+#: The blank form's placeholders: the table patient's, the same on every page, so made once.
+_BLANK_PLACEHOLDERS: Final = MappingProxyType(_table_values(Patient.model_validate(PLACEHOLDER_PATIENT)))
 
 
 #: The changes the "if the patient were different" table shows: key, label, step in the key's unit.
