@@ -30,7 +30,7 @@ from estimator.anthropometry import (
 )
 from estimator.balance import Balance, check
 from estimator.closed_form import DURATION_RANGE_S, HEIGHT_RANGE_M, Law, derive
-from estimator.dynamics import Chain, FloatArray, centre_of_mass, joint_positions
+from estimator.dynamics import Chain, FloatArray
 from estimator.engine import CrossCheck
 from estimator.errors import InputError
 from estimator.posture import (
@@ -56,6 +56,7 @@ from estimator.rise import (
     Scenario,
     UnitRise,
     cop_track,
+    joints_and_com,
     phases,
     profile_instants,
     summarise,
@@ -784,8 +785,7 @@ def posture_geometry(result: Estimate) -> dict[str, PostureGeometry]:
     sc = result.scenario
     lift = np.array([0.0, sc.body.foot.ankle_height_m])
     if isinstance(result, RecordedEstimate):  # its own postures: no unit rise is built for them
-        q = np.stack([sc.seated.q, sc.seat_off.q, sc.standing.q])
-        points, com = joint_positions(sc.chain, q), centre_of_mass(sc.chain, q)
+        points, com = joints_and_com(sc.chain, (sc.seated, sc.seat_off, sc.standing))
     else:  # the unit rise's, derived once per kind, scaled to this height
         unit_points, unit_com = sc.unit.postures
         points, com = unit_points * sc.height_m, unit_com * sc.height_m

@@ -158,6 +158,15 @@ class _Constants:
     speed: FloatArray  # peak speed times T, zero where unloaded [deg]
 
 
+def joints_and_com(chain: Chain, postures: tuple[Posture, ...]) -> tuple[FloatArray, FloatArray]:
+    """Return ``postures``' ankle, knee, hip and HAT top (p, 4, 2) and centre of mass (p, 2).
+
+    Relative to the ankle, in ``chain``'s units. [m]
+    """
+    q = np.stack([posture.q for posture in postures])
+    return joint_positions(chain, q), centre_of_mass(chain, q)
+
+
 @dataclass(frozen=True)
 class UnitProfile:
     """A unit rise every PROFILE_STRIDE-th grid instant, seat-off once (in phase 2); read-only.
@@ -211,8 +220,8 @@ class UnitRise:
 
         Returns (ankle, knee, hip and the HAT's top end (3, 4, 2); centre of mass (3, 2)). [-]
         """
-        q = np.stack([self.phases[0].start.q, self.phases[0].end.q, self.phases[1].end.q])
-        return joint_positions(self.chain, q), centre_of_mass(self.chain, q)
+        first, second = self.phases
+        return joints_and_com(self.chain, (first.start, first.end, second.end))
 
     @cached_property
     def profile(self) -> UnitProfile:
