@@ -22,7 +22,7 @@ def collect(
     """Return the cautions for one estimate, in plain words, each saying what to do.
 
     ``law_error`` is the closed-form law's largest relative error for this request, or
-    None where the law does not apply (a recorded motion).
+    None where the law does not apply (a recorded motion): then nothing is said of the law.
     """
     out: list[str] = []
     if request.anthropometry == "winter_2009":
@@ -45,7 +45,7 @@ def collect(
         DURATION_RANGE_S[0] <= t <= DURATION_RANGE_S[1]
         for t in (request.phase1_duration_s, request.phase2_duration_s)
     )
-    if not in_envelope:
+    if law_error is not None and not in_envelope:
         out.append(
             "The closed-form equation is validated for heights "
             f"{HEIGHT_RANGE_M[0]}-{HEIGHT_RANGE_M[1]} m and phase durations "

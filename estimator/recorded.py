@@ -283,7 +283,7 @@ def estimate_recorded(
             phase2_duration_s=scenario.phase2_duration_s,
         ),
         scenario,
-        error,
+        None,  # the law describes the modelled rise, not a measured one: no caution about it
         balance,
     )
     cut = "no filter" if motion.cutoff_hz is None else f"a {motion.cutoff_hz:g} Hz zero-lag low-pass filter"

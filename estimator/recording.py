@@ -19,6 +19,7 @@ from numpy.typing import NDArray
 
 from estimator.dynamics import FloatArray
 from estimator.errors import InputError
+from estimator.spreadsheet import delimiter_of, number, too_many_cells
 
 MIN_DURATION_S: Final = 0.5
 MIN_SAMPLES: Final = 20
@@ -83,16 +84,18 @@ def _rows(text: str, start_line: int, delimiter: str | None) -> tuple[list[str],
 
 
 def _table(
-    header: list[str], rows: list[tuple[int, list[str]]], names: tuple[str, ...]
+    header: list[str], rows: list[tuple[int, list[str]]], names: tuple[str, ...], delimiter: str | None = None
 ) -> tuple[FloatArray, FloatArray, NDArray[np.int_]]:
     index = {name: header.index(name) for name in ("time_s", *names)}
     values = np.empty((len(rows), len(index)))
     for r, (line, cells) in enumerate(rows):
         if len(cells) < len(header):
             raise _fail(line, f"has {len(cells)} cells; the header names {len(header)}")
+        if delimiter is not None and any(c.strip() for c in cells[len(header) :]):
+            raise _fail(line, too_many_cells(len(cells), len(header), delimiter))
         for c, (name, i) in enumerate(index.items()):
             try:
-                values[r, c] = float(cells[i])
+                values[r, c] = number(cells[i], delimiter or ",")
             except ValueError:
                 raise _fail(line, f"{cells[i].strip()!r} is not a number", name) from None
             if not math.isfinite(values[r, c]):
@@ -103,20 +106,23 @@ def _table(
 def read_csv(text: str) -> Recording:
     """Return the recording in a CSV: ``time_s`` and three joint angles or three tilts [deg].
 
+    Comma-separated, or semicolon-separated with decimal commas (:mod:`estimator.spreadsheet`).
+
     Raises
     ------
     InputError
         With the file line: missing columns, non-numbers, non-increasing time, gaps,
         angles outside the anatomical ranges, or too short a recording.
     """
-    header, rows = _rows(text, 1, None)
+    delimiter = delimiter_of(text)
+    header, rows = _rows(text, 1, delimiter)
     if "time_s" not in header:
         raise _fail(1, "the header has no time_s column", "time_s")
     if all(c in header for c in ANGLE_COLUMNS):
-        t, values, lines = _table(header, rows, ANGLE_COLUMNS)
+        t, values, lines = _table(header, rows, ANGLE_COLUMNS, delimiter)
         angles = values
     elif all(c in header for c in TILT_COLUMNS):
-        t, values, lines = _table(header, rows, TILT_COLUMNS)
+        t, values, lines = _table(header, rows, TILT_COLUMNS, delimiter)
         angles = from_tilts(values[:, 0], values[:, 1], values[:, 2])
     else:
         raise _fail(

@@ -196,4 +196,5 @@ def test_sizing_pages_render() -> None:
     )
     assert csv_bad.status_code == 422
     assert "missing" in csv_bad.text
-    assert client.get("/motors").status_code == 422  # without a patient it says where to start
+    # Without a patient the page asks for one (tests/test_sizing_pages.py, issue 18).
+    assert 'name="mass"' in client.get("/motors").text

@@ -43,6 +43,7 @@ from estimator.inputs import EstimateInput
 from estimator.joints import JOINTS
 from estimator.population import Population, coverage, size
 from estimator.rating import Rating
+from estimator.spreadsheet import delimiter_of, number, too_many_cells
 
 #: Columns of an uploaded motor list; the first five are required.
 MOTOR_COLUMNS: Final = (
@@ -56,6 +57,12 @@ MOTOR_COLUMNS: Final = (
     "max_power_w",
 )
 MAX_MOTORS: Final = 500
+#: The motor CSV's format in words, for the page and the API's description.
+MOTOR_CSV_FORMAT: Final = (
+    "Header: name, continuous_torque_nm, peak_torque_nm, max_speed_rpm, gear_ratio; optional "
+    "gear_efficiency in per cent (0-1 also accepted), rotor_inertia_kg_m2, max_power_w. Cells "
+    "separated by commas, or by semicolons with decimal commas (as spreadsheets save them)."
+)
 
 
 def sweep(req: SweepRequest) -> SweepResponse:
@@ -188,14 +195,26 @@ def motor_check(req: MotorCheckRequest) -> MotorCheckResponse:
     )
 
 
+def gear_efficiency(value: float) -> float:
+    """Return a gear efficiency typed in per cent (above 1) or as a fraction (0-1) as a fraction.
+
+    The pages and the motor CSV take per cent, as datasheets print it, and accept a fraction
+    too; 1 is read as the fraction 1 (100 %), since a 1 % gearbox is not one.
+    """
+    return value / 100.0 if value > 1.0 else value
+
+
 def motors_from_csv(text: str) -> tuple[list[MotorIn], list[FieldProblem]]:
     """Return the motors of an uploaded CSV and, line by line, the rows refused.
 
     The first line names the columns (:data:`MOTOR_COLUMNS`, any order; name,
     continuous_torque_nm, peak_torque_nm, max_speed_rpm and gear_ratio required). Empty
-    optional cells take the default. Problems name the line: ``file.line_4.peak_torque_nm``.
+    optional cells take the default; gear_efficiency is in per cent (0-1 also accepted, see
+    :func:`gear_efficiency`). Comma- or semicolon-separated, with decimal commas in the latter
+    (:mod:`estimator.spreadsheet`). Problems name the line: ``file.line_4.peak_torque_nm``.
     """
-    reader = csv.DictReader(io.StringIO(text))
+    delimiter = delimiter_of(text)
+    reader = csv.DictReader(io.StringIO(text), delimiter=delimiter)
     header = [h.strip() for h in (reader.fieldnames or [])]
     problems: list[FieldProblem] = []
     missing = [c for c in MOTOR_COLUMNS[:5] if c not in header]
@@ -211,8 +230,14 @@ def motors_from_csv(text: str) -> tuple[list[MotorIn], list[FieldProblem]]:
     motors: list[MotorIn] = []
     for row in reader:
         line = reader.line_num  # physical line, blank lines counted
+        extra = [v for v in row.get(None) or [] if v.strip()]
         cells = {k.strip(): (v or "").strip() for k, v in row.items() if k is not None}
-        if not any(cells.values()):
+        if not any(cells.values()) and not extra:
+            continue
+        if extra:
+            count = len(header) + len(row.get(None) or [])
+            message = too_many_cells(count, len(header), delimiter)
+            problems.append(FieldProblem(field=f"file.line_{line}", message=message))
             continue
         values: dict[str, object] = {"name": cells["name"]}
         bad = False
@@ -221,13 +246,13 @@ def motors_from_csv(text: str) -> tuple[list[MotorIn], list[FieldProblem]]:
             if not text_value:
                 continue
             try:
-                number = float(text_value)
+                value = number(text_value, delimiter)
             except ValueError:
-                number = math.nan
-            if not math.isfinite(number):
+                value = math.nan
+            if not math.isfinite(value):
                 problems.append(FieldProblem(field=f"file.line_{line}.{column}", message="must be a number"))
                 bad = True
-            values[column] = number
+            values[column] = gear_efficiency(value) if column == "gear_efficiency" else value
         if bad:
             continue
         try:

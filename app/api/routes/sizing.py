@@ -17,7 +17,7 @@ from app.contract.sizing import (
     SweepRequest,
     SweepResponse,
 )
-from app.service.sizing import MOTOR_COLUMNS, motor_check, motors_from_csv, population, sweep
+from app.service.sizing import MOTOR_CSV_FORMAT, motor_check, motors_from_csv, population, sweep
 
 #: Largest motor list accepted. [bytes]
 MAX_CSV_BYTES: Final = 1_000_000
@@ -58,7 +58,7 @@ def motor_check_route(body: MotorCheckRequest) -> MotorCheckResponse:
 )
 def motor_check_csv(
     request: Annotated[str, Form(description="MotorCsvRequest as JSON text.")],
-    file: Annotated[UploadFile, File(description="CSV with a header: " + ", ".join(MOTOR_COLUMNS) + ".")],
+    file: Annotated[UploadFile, File(description=MOTOR_CSV_FORMAT)],
 ) -> MotorCheckResponse:
     """Return the motor check for the motors of a CSV file; bad rows are refused line by line."""
     settings = json_part(MotorCsvRequest, request, "request")

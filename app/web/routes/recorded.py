@@ -1,6 +1,7 @@
 """The technician's upload of a recorded rise: moments and ratings for the motion as measured.
 
-GET shows the form for the patient the calculator's query names; POST (multipart) reads
+GET shows the form for the patient the calculator's query names (or, opened directly, with
+the patient's own fields); POST (multipart) reads
 the file in memory, never storing it, and shows the same results as the calculator with
 the recorded angles drawn over the modelled ones.
 """
@@ -15,7 +16,7 @@ from fastapi import APIRouter, Request, Response
 from fastapi.responses import HTMLResponse
 
 from app.service.estimate import page_recorded, profile_of, recording_from_upload
-from app.web import charts, forms
+from app.web import charts, forms, patient
 from app.web.routes.calculator import result_context
 from app.web.templating import TEMPLATES
 from estimator import __version__
@@ -44,26 +45,17 @@ def _number(text: str, field: str, errors: dict[str, str]) -> float | None:
 @router.api_route("/recorded", methods=["GET", "POST"], response_class=HTMLResponse)
 async def recorded_page(request: Request) -> Response:
     """Return the upload form, and the results of an uploaded recording."""
-    patient_form = forms.read(request.query_params)
-    estimate_request = forms.to_request(patient_form) if patient_form.submitted else None
     errors: dict[str, str] = {}
     values = {"seat_off": "", "cutoff": f"{DEFAULT_CUTOFF_HZ:g}"}
-    context: dict[str, Any] = {
-        "version": __version__,
-        "today": datetime.now(UTC).date().isoformat(),
-        "query": request.url.query,
-        "patient_query": request.url.query,
-        "result": None,
-        "patient": None if estimate_request is None else estimate_request.patient,
-    }
+    typed: dict[str, str] | None = None
     text, name = None, ""
     if request.method == "POST":
         posted = await request.form()
         try:
+            typed = {k: v.strip() for k, v in posted.items() if isinstance(v, str)}
             for key in values:
-                value = posted.get(key)
-                if isinstance(value, str):
-                    values[key] = value.strip()
+                if key in typed:
+                    values[key] = typed[key]
             upload = posted.get("file")
             if upload is not None and not isinstance(upload, str) and upload.filename:
                 name = upload.filename
@@ -79,10 +71,19 @@ async def recorded_page(request: Request) -> Response:
                 errors["file"] = "Choose the recording to upload."
         finally:
             await posted.close()  # nothing of the upload outlives the request
-    context["form"] = forms.Form(values=values, errors=errors)
-    if estimate_request is None:
-        errors["patient"] = "Open this page from a result of the calculator, so it knows the patient."
-    elif text is not None and not errors:
+    patient_form, estimate_request = patient.read(request.query_params, typed)
+    errors.update(patient_form.errors)
+    context: dict[str, Any] = {
+        "version": __version__,
+        "today": datetime.now(UTC).date().isoformat(),
+        "query": request.url.query,
+        "patient_query": request.url.query,
+        "patient_in_query": "mass" in request.query_params,
+        "result": None,
+        "patient": None if estimate_request is None else estimate_request.patient,
+        "form": forms.Form(values={**patient_form.values, **values}, errors=errors),
+    }
+    if estimate_request is not None and text is not None and not errors:
         seat_off = _number(values["seat_off"], "seat_off", errors)
         cutoff = _number(values["cutoff"], "cutoff", errors)
         if not errors:

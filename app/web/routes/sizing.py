@@ -23,8 +23,15 @@ from app.contract.sizing import (
     PopulationRequest,
     SweepRequest,
 )
-from app.service.sizing import motor_check, motors_from_csv, population, sweep
-from app.web import charts, forms
+from app.service.sizing import (
+    MOTOR_CSV_FORMAT,
+    gear_efficiency,
+    motor_check,
+    motors_from_csv,
+    population,
+    sweep,
+)
+from app.web import charts, forms, patient
 from app.web.templating import TEMPLATES
 from estimator import __version__
 from estimator.errors import InputError
@@ -43,7 +50,16 @@ MOTOR_FIELDS: Final = (
     ("m_ratio", "gear_ratio", "Gear ratio", ":1"),
     ("m_eff", "gear_efficiency", "Gear efficiency", "%"),
     ("m_inertia", "rotor_inertia_kg_m2", "Rotor inertia", "kg·m²"),
+    ("m_power", "max_power_w", "Power limit", "W"),
 )
+#: Each motor criterion in words, for the verdicts ("fails: power 21 % short").
+CHECK_WORDS: Final = {
+    "peak_torque_nm": "peak torque",
+    "cycle_rms_torque_nm": "continuous torque",
+    "speed_rpm": "speed",
+    "torque_speed": "torque at speed",
+    "power_w": "power",
+}
 
 
 def _base(request: Request, **extra: Any) -> dict[str, Any]:
@@ -123,11 +139,11 @@ def _population_request(values: dict[str, Any], errors: dict[str, str]) -> Popul
     body: dict[str, Any] = {
         "body_mass_kg": {"min": number("mass_min"), "max": number("mass_max")},
         "height_m": {"min": number("height_min", 0.01), "max": number("height_max", 0.01)},
-        "sexes": values["sexes"] or ["female", "male"],
+        "sexes": values["sexes"],
         "anthropometry": values["table"],
         "paces": [
             {"phase1_duration_s": forms.PHASE1_SHARE * t, "phase2_duration_s": (1 - forms.PHASE1_SHARE) * t}
-            for t in (forms.PACES[p] for p in values["paces"] or ["typical"])
+            for t in (forms.PACES[p] for p in values["paces"])
         ],
         "rating": {"leg_share": 1.0 if values["legs"] == "one" else 0.5},
     }
@@ -135,6 +151,10 @@ def _population_request(values: dict[str, Any], errors: dict[str, str]) -> Popul
         x = number(name, scale)
         if x is not None:
             body["rating"][key] = x
+    if not values["sexes"]:
+        errors["sex"] = "Tick at least one sex: the device must serve someone."
+    if not values["paces"]:
+        errors["pace"] = "Tick at least one pace: the slowest and the fastest your patients use."
     capacity = {j: number(f"cap_{j}") for j in ("ankle", "knee", "hip")}
     if any(v is not None for v in capacity.values()):
         body["coverage"] = {j: v for j, v in capacity.items() if v is not None}
@@ -214,7 +234,7 @@ def _motor_form(values: dict[str, str], errors: dict[str, str]) -> MotorIn | Non
         if not math.isfinite(x):
             errors[field] = "Enter a finite number."
             continue
-        body[key] = x / 100.0 if field == "m_eff" else x
+        body[key] = gear_efficiency(x) if field == "m_eff" else x
     if errors:
         return None
     try:
@@ -231,10 +251,10 @@ def _motor_form(values: dict[str, str], errors: dict[str, str]) -> MotorIn | Non
 async def motors_page(request: Request) -> Response:
     """Return the duty-cycle and motor form for a patient, and the check once submitted.
 
-    The patient comes from the calculator's query; one candidate can be typed in, or a CSV
-    of candidates uploaded (POST, read in memory, never stored).
+    The patient comes from the calculator's query, or is typed on the page when it is opened
+    directly; one candidate can be typed in, or a CSV of candidates uploaded (POST, read in
+    memory, never stored).
     """
-    patient_form = forms.read(request.query_params)
     data: dict[str, str] = dict(request.query_params)
     upload_text = None
     if request.method == "POST":
@@ -249,23 +269,30 @@ async def motors_page(request: Request) -> Response:
                 upload_text = raw.decode("utf-8-sig", errors="replace")
         finally:
             await posted.close()  # the upload lives in memory or a temporary file: release it now
-    errors: dict[str, str] = {}
+    patient_form, estimate_request = patient.read(
+        request.query_params, data if request.method == "POST" else None
+    )
+    errors: dict[str, str] = dict(patient_form.errors)
     duty_values = {k: data.get(k, d) for k, d in (("rises", "20"), ("stand", "30"))}
     context = _base(
         request,
         form=forms.Form(
-            values={**duty_values, **{f: data.get(f, "") for f, *_ in MOTOR_FIELDS}}, errors=errors
+            values={
+                **patient_form.values,
+                **duty_values,
+                **{f: data.get(f, "") for f, *_ in MOTOR_FIELDS},
+            },
+            errors=errors,
         ),
         motor_fields=MOTOR_FIELDS,
+        check_words=CHECK_WORDS,
+        csv_format=MOTOR_CSV_FORMAT,
         result=None,
         csv_problems=[],
         patient_query=request.url.query,
+        patient=None if estimate_request is None else estimate_request.patient,
+        patient_in_query="mass" in request.query_params,
     )
-    estimate_request = forms.to_request(patient_form) if patient_form.submitted else None
-    if estimate_request is None:
-        errors["patient"] = "Open this page from a result of the calculator, so it knows the patient."
-        return _render(request, "motors.html", context, errors)
-    context["patient"] = estimate_request.patient
     if request.method != "POST" and "rises" not in data:
         return _render(request, "motors.html", context, {})
     duty = None
@@ -285,7 +312,7 @@ async def motors_page(request: Request) -> Response:
     if not motors and not problems and not errors:
         errors["m_peak"] = "Type in a candidate motor or choose a CSV file of candidates."
     context["csv_problems"] = problems
-    if duty is not None and motors and not problems and not errors:
+    if estimate_request is not None and duty is not None and motors and not problems and not errors:
         try:
             context["result"] = motor_check(
                 MotorCheckRequest(request=estimate_request, duty_cycle=duty, motors=motors)
