@@ -34,6 +34,7 @@ from estimator.dynamics import FloatArray, gravity_moments
 from estimator.errors import InputError
 from estimator.estimate import Estimate
 from estimator.joints import JOINTS, LOADED
+from estimator.rating import Value
 
 RPM_PER_RAD_S: Final = 60.0 / (2.0 * math.pi)
 #: Largest share of the available torque reported (x the motor can give at that speed).
@@ -180,6 +181,16 @@ class Motor:
     max_power_w: float | None = None
 
 
+def speed_limited_torque(peak_torque_nm: float, max_speed_rpm: float, omega_rad_s: Value) -> Value:
+    """Return the torque a motor gives at shaft speed ``omega_rad_s``: its linear torque-speed line. [N*m]
+
+    T_peak (1 - |omega| / omega_max), none beyond the no-load speed omega_max; for one speed
+    or an array of them. Plain arithmetic, so that one speed costs no array call.
+    """
+    share = 1.0 - abs(omega_rad_s) / (max_speed_rpm / RPM_PER_RAD_S)
+    return peak_torque_nm * share * (share > 0.0)
+
+
 @dataclass(frozen=True)
 class Check:
     """One criterion: what is needed, what the motor has, the margin."""
@@ -232,8 +243,7 @@ def check_motor(result: Estimate, duty: DutyCycle, motor: Motor, joint: str) -> 
     moving_sq = float(_integral([tq**2 for tq in torques], [t for t, *_ in phases])) * repeats
     still_sq = (stand[j] * load) ** 2 * duty.standing_dwell_s + (seat[j] * load) ** 2 * c.sitting_dwell_s
     rms = math.sqrt((moving_sq + still_sq) / c.period_s)
-    omega_max = motor.max_speed_rpm / RPM_PER_RAD_S
-    available = motor.peak_torque_nm * np.clip(1.0 - omega / omega_max, 0.0, None)
+    available = speed_limited_torque(motor.peak_torque_nm, motor.max_speed_rpm, omega)
     # Share of the torque available at each instant's speed; where the speed passes the top
     # speed none is available, and the share is capped at TORQUE_SPEED_CAP (the speed check
     # fails there too).

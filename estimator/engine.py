@@ -69,7 +69,14 @@ def engine_info() -> EngineInfo | None:
     return EngineInfo(ENGINE_NAME, str(pin.__version__))
 
 
-def _require() -> Any:
+def require() -> Any:
+    """Return the ``pinocchio`` module (detected once).
+
+    Raises
+    ------
+    EngineUnavailableError
+        When Pinocchio is not installed.
+    """
     pin = _pinocchio()
     if pin is None:
         raise EngineUnavailableError(
@@ -116,7 +123,7 @@ def build_model(chain: tuple[LinkValues, ...]) -> Any:
     The inertia tensor is isotropic about the centre of mass: in motion about y only its
     yy element enters, and y stays a principal axis, so the others are immaterial.
     """
-    pin = _require()
+    pin = require()
     model = pin.Model()
     model.gravity = pin.Motion(np.array([0.0, 0.0, -GRAVITY]), np.zeros(3))
     parent, offset = 0, 0.0
@@ -138,7 +145,7 @@ def rnea_moments(model: Any, q: FloatArray, qd: FloatArray, qdd: FloatArray) -> 
 
     One ``pinocchio.rnea`` call per sample.
     """
-    pin = _require()
+    pin = require()
     data = model.createData()
     tau = np.array([pin.rnea(model, data, q[i], qd[i], qdd[i]) for i in range(q.shape[0])])
     return -tau
@@ -146,7 +153,7 @@ def rnea_moments(model: Any, q: FloatArray, qd: FloatArray, qdd: FloatArray) -> 
 
 def mass_matrix(model: Any, q: FloatArray) -> FloatArray:
     """Return ``pinocchio.crba``'s joint-space mass matrix at each sample, (n, 3, 3). [kg*m^2]"""
-    pin = _require()
+    pin = require()
     data = model.createData()
     out = np.empty((q.shape[0], 3, 3))
     for i in range(q.shape[0]):

@@ -9,9 +9,10 @@ from __future__ import annotations
 from fastapi import APIRouter
 
 from app.api.responses import COMMON_PROBLEMS
-from app.api.routes import estimate, model, sizing
+from app.api.routes import estimate, model, simulate, sizing
 
 router = APIRouter(prefix="/api/v1", responses=COMMON_PROBLEMS)
 router.include_router(estimate.router)
 router.include_router(model.router)
 router.include_router(sizing.router)
+router.include_router(simulate.router)

@@ -128,7 +128,8 @@ def population(req: PopulationRequest) -> PopulationResponse:
     )
 
 
-def _motor(m: MotorIn) -> Motor:
+def to_motor(m: MotorIn) -> Motor:
+    """Return the domain motor of a contract motor."""
     return Motor(
         name=m.name,
         continuous_torque_nm=m.continuous_torque_nm,
@@ -156,7 +157,7 @@ def motor_check(req: MotorCheckRequest) -> MotorCheckResponse:
     result: Estimate = estimate(to_domain(req.request))
     duty = _duty(req.duty_cycle)
     loads = cycle(result, duty)
-    motors = [_motor(m) for m in req.motors]
+    motors = [to_motor(m) for m in req.motors]
     return MotorCheckResponse(
         cycle=CycleOut(
             period_s=loads.period_s,

@@ -1,0 +1,27 @@
+"""The closed-loop simulation of the rise: will these motors stand this patient up?"""
+
+from __future__ import annotations
+
+from fastapi import APIRouter
+
+from app.api.responses import problem
+from app.contract.simulate import SimulateRequest, SimulateResponse
+from app.service.simulate import run_simulation
+
+router = APIRouter(tags=["simulate"])
+
+
+@router.post(
+    "/simulate",
+    response_model=SimulateResponse,
+    summary="Simulate the rise with these motors and this controller",
+    responses={501: problem("A server without the Pinocchio engine.")},
+)
+def simulate_route(body: SimulateRequest) -> SimulateResponse:
+    """Return the verdict, tracking and torques of the rise simulated on Pinocchio's forward dynamics.
+
+    A plain function, so FastAPI runs it in its thread pool: a simulation takes a few tenths
+    of a second, which must not hold up the event loop's other requests.
+    """
+    response, _ = run_simulation(body)
+    return response
