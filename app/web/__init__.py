@@ -9,9 +9,10 @@ from __future__ import annotations
 
 from fastapi import APIRouter
 
-from app.web.routes import calculator, recorded, sizing
+from app.web.routes import calculator, recorded, simulate, sizing
 
 router = APIRouter(include_in_schema=False)
 router.include_router(calculator.router)
 router.include_router(sizing.router)
 router.include_router(recorded.router)
+router.include_router(simulate.router)

@@ -440,3 +440,75 @@ def angle_chart(
         panels=panels,
         time_ticks=[Tick(x_of(tick), _label(tick)) for tick in _ticks(0.0, t_end, 6)],
     )
+
+
+@dataclass(frozen=True)
+class LimitPanel:
+    """One joint's panel of :class:`LimitChart`; coordinates in px."""
+
+    joint: str  # ankle, knee or hip
+    frame: Box  # the plot area
+    ticks: list[Tick]  # torque, along y
+    torque: str  # points of |actuator torque| against time
+    limit: str  # points of the limit it was held to
+
+
+@dataclass(frozen=True)
+class LimitChart:
+    """Each actuator's simulated torque against its limit: a panel per joint, one time axis; in px."""
+
+    width: int
+    height: int
+    panels: list[LimitPanel]  # ankle, knee and hip, top to bottom
+    seat_off_at: float  # the x of seat-off and of the start of the hold
+    hold_at: float
+    time_ticks: list[Tick]  # along x, below the last panel
+
+
+def limit_chart(
+    time_s: Sequence[float],
+    torque: dict[str, Sequence[float | None]],
+    limit: dict[str, Sequence[float | None]],
+    seat_off_s: float,
+    hold_s: float,
+) -> LimitChart:
+    """Return the chart of each actuator's |torque| and its limit [N*m] against time [s].
+
+    ``None`` (a joint the seat holds) leaves the point out.
+    """
+    width, panel, left, right, top, gap = 640, 110, 64, 16, 12, 30
+    t_end = float(time_s[-1]) or 1.0
+
+    def x_of(x: float) -> float:
+        return left + (x / t_end) * (width - left - right)
+
+    panels = []
+    for row, name in enumerate(("ankle", "knee", "hip")):
+        pairs = [
+            (t, abs(a), b)
+            for t, a, b in zip(time_s, torque[name], limit[name], strict=True)
+            if a is not None and b is not None and math.isfinite(b)
+        ]
+        hi = max([abs(a) for _, a, _ in pairs] + [b for _, _, b in pairs] + [1e-9]) * 1.08
+        frame = Box(left, top + row * (panel + gap), width - left - right, panel)
+
+        def y_of(v: float, y0: float = frame.y, hi: float = hi) -> float:
+            return y0 + panel - min(v, hi) / hi * panel
+
+        panels.append(
+            LimitPanel(
+                joint=name,
+                frame=frame,
+                ticks=[Tick(y_of(tick), _label(tick)) for tick in _ticks(0.0, hi, 3)],
+                torque=_points((x_of(t), y_of(a)) for t, a, _ in pairs),
+                limit=_points((x_of(t), y_of(b)) for t, _, b in pairs),
+            )
+        )
+    return LimitChart(
+        width=width,
+        height=top + 3 * (panel + gap),
+        panels=panels,
+        seat_off_at=x_of(seat_off_s),
+        hold_at=x_of(hold_s),
+        time_ticks=[Tick(x_of(tick), _label(tick)) for tick in _ticks(0.0, t_end, 6)],
+    )
