@@ -5,6 +5,9 @@ Budgets (issue 17) are printed as ``[budget ...: met]`` or ``missed``. Sections:
   by sample in a Python loop on the same motion samples, interleaved in rounds (budget:
   the estimate at least 5x faster);
 - crosscheck: the Pinocchio cross-check's time beside the numpy estimate's;
+- simulate: one default closed-loop simulation (issue 19: motors at the rating,
+  computed_torque, 1 kHz) beside the estimate it starts from, interleaved in rounds
+  (budget: the simulation at most 0.5 s);
 - batch: 10,000 table patients as one array batch beside 10,000 single estimates,
   interleaved (a batch, then a fifth of the singles) (budget: 30x);
 - sweep: a million-patient population sweep, chunked, its time and the process's peak
@@ -87,6 +90,31 @@ def bench_estimate(repeat: int, rounds: int = 30) -> None:
         f"{statistics.median(theirs) * 1e3:.2f} ms (ratio {statistics.median(ratios):.1f}, rounds "
         f"{ratios[0]:.1f}-{ratios[-1]:.1f}; {rounds} interleaved rounds) "
         + budget(statistics.median(ratios) >= 5.0, "ratio >= 5")
+    )
+
+
+def bench_simulate(rounds: int = 7) -> None:
+    """The default simulation beside the default estimate, alternating, over ``rounds``."""
+    from estimator.simulate import rated_motor, simulate
+
+    request = EstimateInput(75.0, 1.75, "male")
+    result = estimate(request)
+    motors = {j: rated_motor(result, j) for j in JOINTS}
+
+    def one() -> object:
+        return simulate(estimate(request), motors)
+
+    one()  # warm: engine imported
+    sims, ests = [], []
+    for _ in range(rounds):
+        sims.append(_timed(one))
+        ests.append(_median_seconds(lambda: estimate(request), 20))
+    sims.sort()
+    print(
+        f"simulate   one default simulation (rated motors, computed_torque, 1 kHz): "
+        f"{statistics.median(sims):.3f} s (rounds {sims[0]:.3f}-{sims[-1]:.3f}), beside the estimate's "
+        f"{statistics.median(ests) * 1e3:.2f} ms; {rounds} alternating rounds "
+        + budget(statistics.median(sims) <= 0.5, "at most 0.5 s")
     )
 
 
@@ -251,6 +279,7 @@ def main() -> None:
     args = parser.parse_args()
     bench_estimate(args.repeat)
     bench_cross_check(args.repeat)
+    bench_simulate()
     bench_batch(args.batch)
     bench_sweep(args.sweep_heights, args.sweep_masses)
     bench_law()
