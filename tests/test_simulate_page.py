@@ -71,6 +71,7 @@ def test_a_refused_motor_is_shown_beside_its_field() -> None:
     assert soup.select_one("a[href='#knee_peak']") is not None
 
 
-def test_without_a_patient_the_page_says_where_to_start() -> None:
-    soup = _soup({}, status=422)
+def test_without_a_patient_the_page_asks_for_one() -> None:
+    soup = _soup({}, status=200)
+    assert soup.select_one("form#simulate-patient [name=mass]") is not None
     assert soup.select_one("a[href='/']") is not None

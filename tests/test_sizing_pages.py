@@ -113,8 +113,12 @@ def test_no_closed_form_warning_on_a_measured_motion() -> None:
     assert not any("closed-form" in w for w in result.warnings)
 
 
-def test_motors_and_recorded_without_a_patient_show_their_blank_form() -> None:
-    for path, form_id in (("/motors", "motors"), ("/recorded", "recorded")):
+def test_motors_recorded_and_simulate_without_a_patient_show_their_blank_form() -> None:
+    for path, form_id in (
+        ("/motors", "motors"),
+        ("/recorded", "recorded"),
+        ("/simulate", "simulate-patient"),
+    ):
         r = client.get(path)
         assert r.status_code == 200, path
         soup = _soup(r.text)
@@ -129,6 +133,11 @@ def test_motors_and_recorded_without_a_patient_show_their_blank_form() -> None:
     missing = client.post("/motors", data=MOTOR_FORM)
     assert missing.status_code == 422
     assert _soup(missing.text).select_one("#mass[aria-invalid=true]") is not None
+    # The simulation's patient form is a GET form: typed in, the patient travels in the query.
+    blank = client.get("/simulate?mass=&height=175&sex=male")
+    assert blank.status_code == 422
+    assert _soup(blank.text).select_one("#mass[aria-invalid=true]") is not None
+    assert _soup(client.get(f"/simulate?{QUERY}").text).select_one("#verdict") is not None
 
 
 def test_the_motor_name_is_text() -> None:

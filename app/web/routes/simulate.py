@@ -1,6 +1,7 @@
 """The page of the closed-loop simulation: will these motors stand this patient up?
 
-The patient comes from the calculator's query, as for the motor check. The motors start at
+The patient comes from the calculator's query, or is typed here when the page is opened
+directly (a GET form, so it then travels in the query too). The motors start at
 the patient's rating (a motor exactly at it, :func:`app.service.simulate.rated_motors`) and
 can be edited; the route makes one call into :mod:`app.service.simulate` and hands the
 result to ``templates/simulate.html``. A plain function, so it runs in the thread pool: a
@@ -19,6 +20,7 @@ from pydantic import ValidationError
 
 from app.contract.simulate import MotorsIn, SimulateRequest
 from app.service.simulate import rated_motors, run_simulation
+from app.service.sizing import gear_efficiency
 from app.web import charts, forms
 from app.web.templating import TEMPLATES
 from estimator import __version__
@@ -71,7 +73,7 @@ def _request(values: dict[str, str], estimate_request: Any, errors: dict[str, st
         for suffix, key, _, _ in MOTOR_FIELDS:
             x = _number(values, f"{joint}_{suffix}", errors)
             if x is not None:
-                motor[key] = x / 100.0 if suffix == "eff" else x
+                motor[key] = gear_efficiency(x) if suffix == "eff" else x
         motors[joint] = motor
     control = {name: _number(values, name, errors) for name in ("bandwidth", "damping", "rate")}
     if errors:
@@ -122,14 +124,14 @@ def simulate_page(request: Request) -> Response:
         "query": request.url.query,
         "motor_fields": MOTOR_FIELDS,
         "result": None,
-        "patient_fields": [
+        "patient_hidden": [
             (k, v) for k, v in patient_form.values.items() if v and k != "submitted" and k in query
         ],
     }
     estimate_request = forms.to_request(patient_form) if patient_form.submitted else None
-    if estimate_request is None:
-        errors["patient"] = "Open this page from a result of the calculator, so it knows the patient."
-        context["form"] = forms.Form(values=values, errors=errors)
+    if estimate_request is None:  # opened directly, or a patient typed here that needs fixing
+        errors.update(patient_form.errors)
+        context["form"] = forms.Form(values={**patient_form.values, **values}, errors=errors)
         return _render(request, context, errors)
     context["patient"] = estimate_request.patient
     try:
