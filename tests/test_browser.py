@@ -142,7 +142,7 @@ def test_an_error_is_shown_beside_its_field(page: Any, server: str) -> None:
     page.check("input[name=sex][value=male]")
     page.click("button[type=submit]")
     page.wait_for_selector("#mass-error")
-    assert "Enter a number" in page.inner_text("#mass-error")
+    assert "Enter the body mass as a number" in page.inner_text("#mass-error")
     assert page.get_attribute("#mass", "aria-invalid") == "true"
     assert page.get_attribute("#mass", "aria-describedby") == "mass-error"
     assert page.input_value("#mass") == "seventy"

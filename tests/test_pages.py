@@ -128,14 +128,14 @@ def test_imperial_units_convert_exactly() -> None:
 @pytest.mark.parametrize(
     ("query", "field", "message"),
     [
-        ({**DEFAULT_QUERY, "mass": "heavy"}, "mass", "Enter a number"),
+        ({**DEFAULT_QUERY, "mass": "heavy"}, "mass", "Enter the body mass as a number"),
         ({**DEFAULT_QUERY, "mass": "5"}, "mass", "from 10 to 350 kg"),
         ({**DEFAULT_QUERY, "mass": "2000", "mass_unit": "lb"}, "mass", "from 22 to 772 lb"),
         ({**DEFAULT_QUERY, "height": "nan"}, "height", "finite"),
         ({**DEFAULT_QUERY, "sex": ""}, "sex", "Choose female or male"),
         ({**DEFAULT_QUERY, "seat": "110"}, "seat", "higher than this patient's legs reach"),
         ({**DEFAULT_QUERY, "sf": "0.5"}, "sf", "from 1 to 10"),
-        ({**DEFAULT_QUERY, "pace": "custom", "t1": "0.7"}, "t2", "Enter the duration"),
+        ({**DEFAULT_QUERY, "pace": "custom", "t2": "0.05"}, "t2", "phase 2 (rise) duration from 0.1 to 60 s"),
         ({**DEFAULT_QUERY, "hat_mass": "70"}, "hat_mass", "weigh more than the patient"),
     ],
 )
@@ -239,3 +239,79 @@ def test_report_carries_inputs_assumptions_version_and_date() -> None:
     assert "seat-off hip" in text
     warnings = soup.select(".warnings li")
     assert any("male cadavers" in w.get_text() for w in warnings)
+
+
+def _errors(query: dict[str, str]) -> dict[str, str]:
+    """Return each refused field's message, as shown beside it, of a form that was refused."""
+    soup = _soup(query, status=422)
+    return {str(p["id"]).removesuffix("-error"): p.get_text() for p in soup.select("#calculator p.error")}
+
+
+def test_a_range_message_says_what_the_rule_allows() -> None:
+    # The contract takes an assist fraction above 0 (0 would need no device): the message
+    # must not offer 0, and what it offers must be taken.
+    message = _errors({**DEFAULT_QUERY, "assist": "0"})["assist"]
+    assert "from 0" not in message
+    assert message == "Enter the assist level above 0 and at most 100 %."
+    assert client.get("/", params={**DEFAULT_QUERY, "assist": "0.01"}).status_code == 200
+
+
+def test_a_range_limit_is_written_as_a_plain_number() -> None:
+    # Gear ratios go up to 10000: written as a number, not 1e+04.
+    message = _errors({**DEFAULT_QUERY, "gear": "20000"})["gear"]
+    assert message == "Enter the gear ratio from 1 to 10000 :1."
+    assert client.get("/", params={**DEFAULT_QUERY, "gear": "10000"}).status_code == 200
+
+
+def test_each_message_names_its_field() -> None:
+    errors = _errors({**DEFAULT_QUERY, "mass": "heavy", "sf": "lots", "thigh_mass": "?"})
+    assert set(errors) == {"mass", "sf", "thigh_mass"}
+    assert len(set(errors.values())) == 3  # no two lines alike
+    assert errors["mass"] == "Enter the body mass as a number, for example 72.5."
+    assert errors["sf"].startswith("Enter the safety factor as a number")
+    assert errors["thigh_mass"].startswith("Enter the thigh mass as a number")
+    summary = [
+        a.get_text() for a in _soup({**DEFAULT_QUERY, "mass": "x", "sf": "y"}, 422).select(".error-summary a")
+    ]
+    assert len(set(summary)) == 2
+
+
+def test_empty_durations_take_the_defaults_the_hints_name() -> None:
+    soup = _soup({**DEFAULT_QUERY, "pace": "custom"})
+    hints = [p.get_text() for p in soup.select("#t1 ~ p.hint, #t2 ~ p.hint")]
+    assert any("Default 0.7" in h for h in hints)
+    assert any("Default 1.3" in h for h in hints)
+    timing = soup.select_one(".assumptions").get_text(" ", strip=True)  # type: ignore[union-attr]
+    assert "trunk lean 0.70 s, rise 1.30 s" in timing
+    one = _soup({**DEFAULT_QUERY, "pace": "custom", "t1": "1.0"})
+    assert "trunk lean 1.00 s, rise 1.30 s" in one.select_one(".assumptions").get_text(" ", strip=True)  # type: ignore[union-attr]
+
+
+def test_every_refused_field_is_named_in_one_submit() -> None:
+    # A word where a number belongs, a shank longer than any leg (the contract's range), a
+    # trunk heavier than the patient (the estimator's check) and a seat no leg reaches:
+    # all four at once, not one round each.
+    errors = _errors(
+        {**DEFAULT_QUERY, "thigh_mass": "ten", "shank_length": "5", "hat_mass": "70", "seat": "110"}
+    )
+    assert set(errors) == {"thigh_mass", "shank_length", "hat_mass", "seat"}
+    assert "weigh more than the patient" in errors["hat_mass"]
+    assert "higher than this patient's legs reach" in errors["seat"]
+    assert "from 0" not in errors["shank_length"]
+    assert "1.5 m" in errors["shank_length"]
+
+
+def test_rise_means_phase_two_and_sit_to_stand_the_whole_motion() -> None:
+    # contract.md: phase2_duration_s is the rise, seat-off to standing; the pace is the whole
+    # sit-to-stand, trunk lean included (physics.md: 0.7 s + 1.3 s of a 2 s sit-to-stand).
+    soup = _soup({**DEFAULT_QUERY, "pace": "slow"})
+    text = soup.get_text(" ", strip=True)
+    assert "whole rise" not in text
+    legend = soup.select_one("#calculator fieldset.choice:has(input[name=pace]) legend")
+    assert legend is not None
+    assert "sit-to-stand" in legend.get_text()
+    rises = {float(t) for t in re.findall(r"\brise (?:of |takes |, )?(\d+\.\d+) s", text)}
+    assert rises == {round(0.65 * 3.0, 2)}  # every "rise ... s" is phase 2 of the slow pace
+    totals = {float(t) for t in re.findall(r"sit-to-stand (?:of )?(\d+(?:\.\d+)?) s", text)}
+    assert 3.0 in totals
+    assert totals <= {1.5, 2.0, 3.0, 4.5}

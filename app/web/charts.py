@@ -89,7 +89,7 @@ class TorquePanel:
 
 @dataclass(frozen=True)
 class MomentChart:
-    """Each actuator's torque over the rise: a panel per joint over one time axis; in px."""
+    """Each actuator's torque over the sit-to-stand: a panel per joint over one time axis; in px."""
 
     width: int
     height: int
@@ -101,9 +101,9 @@ class MomentChart:
 def moment_chart(
     response: EstimateResponse, profile: Profile, leg_share: float, assist: float
 ) -> MomentChart:
-    """Return the chart of each actuator's torque over the rise, its rating and seat-off.
+    """Return the chart of each actuator's torque over the sit-to-stand, its rating and seat-off.
 
-    Torque is the joint moment of ``profile`` (the response's sampled rise, as arrays)
+    Torque is the joint moment of ``profile`` (the response's sampled sit-to-stand, as arrays)
     times leg share and assist fraction (what one actuator supplies), signed as physics.md.
     """
     width, panel, left, right, top, gap = 640, 150, 64, 16, 12, 34

@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from decimal import Decimal
 from typing import Any, Final, get_args
 
 import annotated_types
@@ -22,15 +23,16 @@ from app.contract.estimate import EstimateRequest
 KG_PER_LB: Final = 0.45359237
 M_PER_IN: Final = 0.0254
 
-#: Paces offered (total rise time [s]); phase 1 takes 35 % of it, as the physics.md default
-#: 0.7 s of 2 s (seat-off at 27-40 % of the rise in healthy adults).
+#: Paces offered: the whole sit-to-stand, trunk lean and rise [s]. Phase 1 takes 35 % of it,
+#: as the physics.md default 0.7 s of 2 s (seat-off at 27-40 % of the motion in healthy
+#: adults). "Rise" is phase 2 alone, seat-off to standing, as contract.md names it.
 PACES: Final = {"brisk": 1.5, "typical": 2.0, "slow": 3.0, "very_slow": 4.5}
 PHASE1_SHARE: Final = 0.35
 PACE_LABELS: Final = {
-    "brisk": "Brisk (1.5 s)",
-    "typical": "Typical (2 s)",
-    "slow": "Slow (3 s)",
-    "very_slow": "Very slow (4.5 s)",
+    "brisk": "Brisk: sit-to-stand 1.5 s",
+    "typical": "Typical: sit-to-stand 2 s",
+    "slow": "Slow: sit-to-stand 3 s",
+    "very_slow": "Very slow: sit-to-stand 4.5 s",
     "custom": "Explicit phase durations",
 }
 
@@ -145,6 +147,14 @@ class Form:
         """True when the technician sent the form (a body mass is its first field)."""
         return "mass" in self.values and self.values.get("submitted", "") == "1"
 
+    def refuse(self, name: str, message: str) -> None:
+        """Record the first message for field ``name``, the errors kept in the form's order."""
+        if name in self.errors:
+            return
+        self.errors[name] = message
+        order = {n: i for i, n in enumerate(FIELD_NAMES)}
+        self.errors = dict(sorted(self.errors.items(), key=lambda item: order.get(item[0], len(order))))
+
 
 def read(query: Mapping[str, str]) -> Form:
     """Return the form as typed (unknown parameters ignored, choices defaulted)."""
@@ -156,8 +166,16 @@ def read(query: Mapping[str, str]) -> Form:
     return Form(values)
 
 
-def _limits(path: str) -> tuple[float | None, float | None]:
-    """Return the contract's (lowest, highest) allowed value for ``path``."""
+@dataclass(frozen=True)
+class Bound:
+    """One end of a contract field's range: its value and whether the value itself is allowed."""
+
+    value: float
+    inclusive: bool
+
+
+def _limits(path: str) -> tuple[Bound | None, Bound | None]:
+    """Return the contract's (lowest, highest) bound of ``path``."""
     model: Any = EstimateRequest
     info = None
     for part in path.split("."):
@@ -177,31 +195,55 @@ def _limits(path: str) -> tuple[float | None, float | None]:
         for meta in getattr(arg, "__metadata__", ()):
             metadata += list(getattr(meta, "metadata", ()))
     for meta in metadata:
-        if isinstance(meta, annotated_types.Ge | annotated_types.Gt):
-            lo = float(meta.ge if isinstance(meta, annotated_types.Ge) else meta.gt)  # type: ignore[arg-type]
-        if isinstance(meta, annotated_types.Le | annotated_types.Lt):
-            hi = float(meta.le if isinstance(meta, annotated_types.Le) else meta.lt)  # type: ignore[arg-type]
+        if isinstance(meta, annotated_types.Ge):
+            lo = Bound(float(meta.ge), inclusive=True)  # type: ignore[arg-type]
+        if isinstance(meta, annotated_types.Gt):
+            lo = Bound(float(meta.gt), inclusive=False)  # type: ignore[arg-type]
+        if isinstance(meta, annotated_types.Le):
+            hi = Bound(float(meta.le), inclusive=True)  # type: ignore[arg-type]
+        if isinstance(meta, annotated_types.Lt):
+            hi = Bound(float(meta.lt), inclusive=False)  # type: ignore[arg-type]
     return lo, hi
 
 
-def _fmt(x: float) -> str:
-    return f"{x:.3g}"
+def plain(x: float, digits: int = 3) -> str:
+    """Return ``x`` to ``digits`` significant digits as a plain number (10000, not 1e+04)."""
+    return format(Decimal(f"{x:.{digits}g}"), "f")
+
+
+def _noun(name: str) -> str:
+    """Return how a message names field ``name``: "the body mass", "the thigh mass"."""
+    if name in NOUNS:
+        return NOUNS[name]
+    label = BY_NAME[name].label
+    return "the " + label[0].lower() + label[1:]
+
+
+#: Fields whose label does not read as a noun in a sentence.
+NOUNS: Final = {
+    "height_ft": "the height in feet",
+    "height_in": "the height's inches",
+}
 
 
 def _range_message(name: str, values: Mapping[str, str]) -> str:
-    """Return 'Enter <label> from <lo> to <hi> <unit>' in the unit the technician chose."""
-    f = BY_NAME[name]
-    lo, hi = _limits(f.path)
+    """Return 'Enter <field> from <lo> to <hi> <unit>.' in the unit the technician chose.
+
+    An open end reads "above" or "below": the message offers only what the rule takes.
+    """
+    lo, hi = _limits(BY_NAME[name].path)
     factor, unit = _display_unit(name, values)
-    label = f.label[0].lower() + f.label[1:] if name != "mass" else "a body mass"
-    if name.startswith("height"):
-        label, f = "a height", BY_NAME["height"]
-    parts = []
-    if lo is not None:
-        parts.append(f"from {_fmt(lo / factor)}")
-    if hi is not None:
-        parts.append(f"to {_fmt(hi / factor)}")
-    return f"Enter {label} {' '.join(parts)} {unit}".strip() + "."
+    noun = "the height" if name.startswith("height") else _noun(name)
+    if lo is not None and hi is not None and lo.inclusive and hi.inclusive:
+        span = f"from {plain(lo.value / factor)} to {plain(hi.value / factor)}"
+    else:
+        ends = []
+        if lo is not None:
+            ends.append(f"{'at least' if lo.inclusive else 'above'} {plain(lo.value / factor)}")
+        if hi is not None:
+            ends.append(f"{'at most' if hi.inclusive else 'below'} {plain(hi.value / factor)}")
+        span = " and ".join(ends)
+    return f"Enter {noun} {span} {unit}".strip() + "."
 
 
 def _display_unit(name: str, values: Mapping[str, str]) -> tuple[float, str]:
@@ -221,16 +263,18 @@ def _display_unit(name: str, values: Mapping[str, str]) -> tuple[float, str]:
 
 
 def _number(form: Form, name: str) -> float | None:
+    """Return field ``name`` as a number, or None if empty or refused (and then say why)."""
     text = form.values.get(name, "").replace(",", ".")
-    if not text:
+    if not text or name in form.errors:
         return None
     try:
         value = float(text)
     except ValueError:
-        form.errors[name] = "Enter a number, for example 72.5."
+        example = ", for example 72.5" if name == "mass" else ""
+        form.refuse(name, f"Enter {_noun(name)} as a number{example}.")
         return None
     if not math.isfinite(value):
-        form.errors[name] = "Enter a finite number."
+        form.refuse(name, f"Enter {_noun(name)} as a finite number.")
         return None
     return value
 
@@ -238,13 +282,15 @@ def _number(form: Form, name: str) -> float | None:
 def _height_m(form: Form) -> float | None:
     if form.values["height_unit"] == "ftin":
         feet, inches = _number(form, "height_ft"), _number(form, "height_in")
+        if "height_ft" in form.errors or "height_in" in form.errors:
+            return None
         if feet is None and inches is None:
-            form.errors.setdefault("height_ft", "Enter the height (feet and inches).")
+            form.refuse("height_ft", "Enter the height (feet and inches).")
             return None
         return ((feet or 0.0) * 12.0 + (inches or 0.0)) * M_PER_IN
     value = _number(form, "height")
     if value is None:
-        form.errors.setdefault("height", "Enter the height.")
+        form.refuse("height", "Enter the height.")
         return None
     return value * (0.01 if form.values["height_unit"] == "cm" else 1.0)
 
@@ -256,28 +302,28 @@ def _put(target: dict[str, Any], path: str, value: float | str) -> None:
     target[leaf] = value
 
 
-def to_request(form: Form) -> EstimateRequest | None:
-    """Return the contract request the form describes, or None with ``form.errors`` filled."""
+#: The fields a patient cannot be made without.
+PATIENT_FIELDS: Final = ("mass", "height", "height_ft", "height_in", "sex")
+
+
+def _data(form: Form) -> dict[str, Any]:
+    """Return the contract request of the accepted values, refusing what cannot be read.
+
+    A field already refused is left out, so the contract's default stands in for it.
+    """
     v = form.values
     request: dict[str, Any] = {"patient": {"sex": v["sex"], "anthropometry": v["table"]}}
     mass = _number(form, "mass")
     if mass is None:
-        form.errors.setdefault("mass", "Enter the body mass.")
+        form.refuse("mass", "Enter the body mass.")
     else:
         request["patient"]["body_mass_kg"] = mass * (KG_PER_LB if v["mass_unit"] == "lb" else 1.0)
     height = _height_m(form)
     if height is not None:
         request["patient"]["height_m"] = height
     if not v["sex"]:
-        form.errors["sex"] = "Choose female or male (it selects the segment table)."
-    if v["pace"] == "custom":
-        for name in ("t1", "t2"):
-            value = _number(form, name)
-            if value is None:
-                form.errors.setdefault(name, "Enter the duration, or choose a pace.")
-            else:
-                _put(request, BY_NAME[name].path, value)
-    else:
+        form.refuse("sex", "Choose female or male (it selects the segment table).")
+    if v["pace"] != "custom":
         total = PACES[v["pace"]]
         _put(request, "motion.phase1_duration_s", PHASE1_SHARE * total)
         _put(request, "motion.phase2_duration_s", (1.0 - PHASE1_SHARE) * total)
@@ -287,21 +333,42 @@ def to_request(form: Form) -> EstimateRequest | None:
     _put(request, "rating.leg_share", 1.0 if v["legs"] == "one" else 0.5)
     _put(request, "motion.trajectory", v["trajectory"])
     for f in NUMBERS:
-        if f.name in ("mass", "height", "height_ft", "height_in", "t1", "t2", "seat"):
+        if f.name in ("mass", "height", "height_ft", "height_in", "seat"):
             continue
-        value = _number(form, f.name)
+        if f.name in ("t1", "t2") and v["pace"] != "custom":
+            continue
+        value = _number(form, f.name)  # empty: the contract's default, as the hints say
         if value is not None:
             _put(request, f.path, value / 100.0 if f.name in PERCENT else value)
-    if form.errors:
-        return None
+    return request
+
+
+def accepted_request(form: Form) -> EstimateRequest | None:
+    """Return the request of the values the contract accepts, every refused one in ``form.errors``.
+
+    Every field is read and checked in one go, so the technician hears of every refused value
+    at once; the refused ones are left to their defaults, so the rest can still be checked
+    further (by the estimator). None when the patient itself was refused.
+    """
     try:
-        return EstimateRequest.model_validate(request)
+        return EstimateRequest.model_validate(_data(form))
     except ValidationError as exc:
         for err in exc.errors(include_url=False, include_input=False):
             path = ".".join(str(p) for p in err["loc"])
-            name = field_for(path, v)
-            form.errors.setdefault(name, _range_message(name, v) if name in BY_NAME else str(err["msg"]))
+            name = field_for(path, form.values)
+            form.refuse(name, _range_message(name, form.values) if name in BY_NAME else str(err["msg"]))
+    if any(name in form.errors for name in PATIENT_FIELDS):
         return None
+    try:
+        return EstimateRequest.model_validate(_data(form))
+    except ValidationError:  # a refusal that names no form field: nothing more to check
+        return None
+
+
+def to_request(form: Form) -> EstimateRequest | None:
+    """Return the contract request the form describes, or None with ``form.errors`` filled."""
+    request = accepted_request(form)
+    return None if form.errors else request
 
 
 def field_for(path: str, values: Mapping[str, str]) -> str:

@@ -43,15 +43,25 @@ PLACEHOLDER_PATIENT: Final = {"body_mass_kg": 75.0, "height_m": 1.75, "sex": "ma
 
 
 def _solve(form: forms.Form) -> tuple[EstimateRequest | None, PageResult | None]:
-    """Return the request and its result, or (request or None, None) with form errors set."""
-    request = forms.to_request(form)
-    if request is None:
-        return None, None
-    try:
-        return request, page(request)
-    except InputError as exc:
-        form.errors[forms.field_for(exc.field, form.values)] = exc.message
-        return request, None
+    """Return the request and its result, or (request or None, None) with form errors set.
+
+    Every refused value is reported at once. The estimator stops at the first impossible
+    value it meets, so each one it refuses is set aside (its default stands in) and the
+    rest is checked again, until the rest is accepted or nothing new is refused.
+    """
+    request = forms.accepted_request(form)
+    while request is not None:
+        try:
+            result = page(request)
+        except InputError as exc:
+            name = forms.field_for(exc.field, form.values)
+            if name in form.errors:
+                break
+            form.refuse(name, exc.message)
+            request = forms.accepted_request(form)
+        else:
+            return (request, None) if form.errors else (request, result)
+    return request, None
 
 
 #: Each advanced segment field's name and where its value is in the contract's segments.
