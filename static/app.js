@@ -1,7 +1,10 @@
 // Progressive enhancement of the calculator form; the page works without it.
-// - switching a unit converts what was typed, exactly (1 lb = 0.45359237 kg, 1 in = 2.54 cm);
+// - a unit switch never changes what was typed: beside the field, the typed value is shown
+//   in the other unit as you type (1 lb = 0.45359237 kg, 1 in = 2.54 cm), as the server
+//   writes it on a result page (app/web/forms.py, conversions);
 // - only the height inputs of the chosen unit are shown;
 // - the explicit phase durations are shown only for "Explicit phase durations";
+// - after Calculate the answer (results or the values to check) takes the focus;
 // - a Print button appears next to the downloads.
 (function () {
   "use strict";
@@ -10,80 +13,74 @@
   var form = document.getElementById("calculator");
   if (!form) { return; }
 
-  function num(id) {
+  // The field's text with a decimal comma read as a point, and its number; null if none.
+  function typed(id) {
     var el = document.getElementById(id);
-    var v = el ? parseFloat(String(el.value).replace(",", ".")) : NaN;
-    return isFinite(v) ? v : null;
-  }
-  function put(id, value, digits) {
-    var el = document.getElementById(id);
-    if (el && value !== null) { el.value = String(Number(value.toFixed(digits))); }
+    var text = el ? String(el.value).trim().replace(",", ".") : "";
+    var value = text === "" ? NaN : Number(text);
+    return isFinite(value) ? { text: text, value: value } : null;
   }
   function checked(name) {
     var el = form.querySelector('input[name="' + name + '"]:checked');
     return el ? el.value : "";
   }
-  function remember(name) {
-    form.querySelectorAll('input[name="' + name + '"]').forEach(function (el) {
-      el.addEventListener("focus", function () { el.dataset.before = checked(name); });
-    });
+  function feetInches(metres) {
+    var tenths = Math.round(metres / M_PER_IN * 10);
+    var feet = Math.floor(tenths / 120);
+    return feet + " ft " + ((tenths - 120 * feet) / 10).toFixed(1) + " in";
+  }
+  function show(name, pair) {
+    var el = document.getElementById(name + "-conversion");
+    if (el) { el.textContent = pair ? pair[0] + " = " + pair[1] : ""; }
   }
 
-  function heightMetres(unit) {
-    if (unit === "ftin") {
-      var ft = num("height_ft"), inch = num("height_in");
-      if (ft === null && inch === null) { return null; }
-      return ((ft || 0) * 12 + (inch || 0)) * M_PER_IN;
-    }
-    var h = num("height");
-    if (h === null) { return null; }
-    return unit === "cm" ? h / 100 : h;
+  function massPair() {
+    var m = typed("mass");
+    if (!m) { return null; }
+    return checked("mass_unit") === "lb"
+      ? [m.text + " lb", (m.value * KG_PER_LB).toFixed(1) + " kg"]
+      : [m.text + " kg", (m.value / KG_PER_LB).toFixed(1) + " lb"];
   }
-  function showHeight(unit) {
+  function heightPair() {
+    var unit = checked("height_unit");
+    if (unit === "ftin") {
+      var ft = typed("height_ft"), inch = typed("height_in");
+      if (!ft && !inch) { return null; }
+      var parts = [];
+      if (ft) { parts.push(ft.text + " ft"); }
+      if (inch) { parts.push(inch.text + " in"); }
+      var inches = (ft ? ft.value : 0) * 12 + (inch ? inch.value : 0);
+      return [parts.join(" "), (inches * M_PER_IN * 100).toFixed(1) + " cm"];
+    }
+    var h = typed("height");
+    if (!h) { return null; }
+    return [h.text + " " + unit, feetInches(unit === "cm" ? h.value / 100 : h.value)];
+  }
+  function seatPair() {
+    var s = typed("seat");
+    if (!s) { return null; }
+    return checked("seat_unit") === "in"
+      ? [s.text + " in", (s.value * M_PER_IN * 100).toFixed(1) + " cm"]
+      : [s.text + " cm", (s.value / (M_PER_IN * 100)).toFixed(1) + " in"];
+  }
+  function showHeight() {
+    var unit = checked("height_unit");
     form.querySelector(".height-metric").hidden = unit === "ftin";
     form.querySelector(".height-imperial").hidden = unit !== "ftin";
   }
-  var heightUnit = checked("height_unit");
-  showHeight(heightUnit);
-  form.querySelectorAll('input[name="height_unit"]').forEach(function (el) {
-    el.addEventListener("change", function () {
-      var metres = heightMetres(heightUnit);
-      heightUnit = checked("height_unit");
-      if (metres !== null) {
-        if (heightUnit === "ftin") {
-          var inches = metres / M_PER_IN;
-          var ft = Math.floor(inches / 12);
-          put("height_ft", ft, 0);
-          put("height_in", inches - 12 * ft, 2);
-        } else {
-          put("height", heightUnit === "cm" ? metres * 100 : metres, heightUnit === "cm" ? 2 : 4);
-        }
-      }
-      showHeight(heightUnit);
-    });
+  function update() {
+    showHeight();
+    show("mass", massPair());
+    show("height", heightPair());
+    show("seat", seatPair());
+  }
+  update();
+  ["mass", "height", "height_ft", "height_in", "seat"].forEach(function (id) {
+    document.getElementById(id).addEventListener("input", update);
   });
-
-  var massUnit = checked("mass_unit");
-  form.querySelectorAll('input[name="mass_unit"]').forEach(function (el) {
-    el.addEventListener("change", function () {
-      var m = num("mass");
-      var next = checked("mass_unit");
-      if (m !== null && next !== massUnit) {
-        put("mass", next === "lb" ? m / KG_PER_LB : m * KG_PER_LB, 3);
-      }
-      massUnit = next;
-    });
-  });
-
-  var seatUnit = checked("seat_unit");
-  form.querySelectorAll('input[name="seat_unit"]').forEach(function (el) {
-    el.addEventListener("change", function () {
-      var s = num("seat");
-      var next = checked("seat_unit");
-      if (s !== null && next !== seatUnit) {
-        put("seat", next === "in" ? s / 2.54 : s * 2.54, 2);
-      }
-      seatUnit = next;
+  ["mass_unit", "height_unit", "seat_unit"].forEach(function (name) {
+    form.querySelectorAll('input[name="' + name + '"]').forEach(function (el) {
+      el.addEventListener("change", update);
     });
   });
 
@@ -98,10 +95,15 @@
     el.addEventListener("change", showDurations);
   });
 
+  // The form's action ends in #answer: the browser scrolls there; the focus follows it.
+  var answer = document.getElementById("answer");
+  if (answer && window.location.hash === "#answer" && document.activeElement !== answer) {
+    answer.focus();
+  }
+
   var print = document.querySelector(".print-button");
   if (print) {
     print.hidden = false;
     print.addEventListener("click", function () { window.print(); });
   }
-  remember("mass_unit");
 })();

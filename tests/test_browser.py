@@ -8,6 +8,7 @@ axe-core (WCAG 2.2 A/AA rules) with no serious or critical violations.
 from __future__ import annotations
 
 import json
+import urllib.parse
 import urllib.request
 from collections.abc import Iterator
 from pathlib import Path
@@ -114,25 +115,40 @@ def test_fill_submit_and_read_results(page: Any, server: str, tmp_path: Path) ->
     assert "STS Torque" in text
 
 
-def test_unit_switch_converts_what_was_typed(page: Any, server: str) -> None:
+def test_unit_switch_keeps_what_was_typed_and_shows_the_other_unit(page: Any, server: str) -> None:
     page.goto(f"{server}/")
     assert page.is_hidden("#height_ft")  # script shows only the chosen unit's inputs
-    page.fill("#mass", "75")
+    page.fill("#mass", "120")
     page.check("input[name=mass_unit][value=lb]")
-    assert page.input_value("#mass") == "165.347"
-    page.fill("#height", "175")
+    assert page.input_value("#mass") == "120"  # the digits as typed: 120 lb now
+    page.fill("#seat", "18")
+    page.check("input[name=seat_unit][value=in]")
+    assert page.input_value("#seat") == "18"
+    page.check("input[name=mass_unit][value=kg]")
+    assert page.inner_text("#mass-conversion") == "120 kg = 264.6 lb"
+    page.check("input[name=mass_unit][value=lb]")
+    assert page.inner_text("#mass-conversion") == "120 lb = 54.4 kg"  # 120 x 0.45359237
+    assert page.inner_text("#seat-conversion") == "18 in = 45.7 cm"
+    page.fill("#height", "185")
+    assert page.inner_text("#height-conversion") == "185 cm = 6 ft 0.8 in"  # 72.83 in
     page.check("input[name=height_unit][value=ftin]")
     assert page.is_visible("#height_ft")
-    assert page.input_value("#height_ft") == "5"
-    assert page.input_value("#height_in") == "8.9"
-    page.check("input[name=height_unit][value=m]")
-    assert page.input_value("#height") == "1.7501"  # 5 ft 8.9 in, kept to 0.1 mm
+    assert page.input_value("#height_ft") == ""  # nothing typed there, nothing made up
+    page.fill("#height_ft", "6")
+    page.fill("#height_in", "1")
+    assert page.inner_text("#height-conversion") == "6 ft 1 in = 185.4 cm"
     page.check("input[name=sex][value=male]")
     page.click("button[type=submit]")
     page.wait_for_selector("#results")
-    metric = _api(server, {"patient": {"body_mass_kg": 75.0, "height_m": 1.75, "sex": "male"}})
-    # 165.347 lb and 1.7501 m are 75.0000 kg and 1.7501 m: within display rounding of 75 kg, 1.75 m.
-    assert _rated(page, "knee") == pytest.approx(metric["joints"]["knee"]["rated_peak_torque_nm"], abs=0.1)
+    assert page.input_value("#mass") == "120"
+    metric = _api(
+        server,
+        {
+            "patient": {"body_mass_kg": 120 * 0.45359237, "height_m": 73 * 0.0254, "sex": "male"},
+            "motion": {"seat_height_m": 18 * 0.0254},
+        },
+    )
+    assert _rated(page, "knee") == round(metric["joints"]["knee"]["rated_peak_torque_nm"], 1)
 
 
 def test_an_error_is_shown_beside_its_field(page: Any, server: str) -> None:
@@ -165,3 +181,155 @@ def test_the_local_api_docs_render_under_the_content_security_policy(page: Any, 
     page.wait_for_selector(".opblock-summary-path", timeout=15000)
     paths = page.locator(".opblock-summary-path").all_inner_texts()
     assert "/api/v1/estimate" in [p.strip() for p in paths]
+
+
+def _fill_default_patient(page: Any) -> None:
+    page.fill("#mass", "82")
+    page.fill("#height", "181")
+    page.check("input[name=sex][value=female]")
+
+
+def _top_in_view(page: Any, selector: str) -> bool:
+    return bool(
+        page.evaluate(
+            "s => { const r = document.querySelector(s).getBoundingClientRect();"
+            " return r.top >= -1 && r.top < innerHeight; }",
+            selector,
+        )
+    )
+
+
+@pytest.mark.parametrize("script", [True, False], ids=["script", "no-script"])
+def test_after_calculate_the_answer_is_in_view_and_has_focus(browser: Any, server: str, script: bool) -> None:
+    context = browser.new_context(viewport={"width": 1280, "height": 900}, java_script_enabled=script)
+    page = context.new_page()
+    try:
+        page.goto(f"{server}/")
+        _fill_default_patient(page)
+        page.click("button[type=submit]")
+        page.wait_for_selector("#results")
+        assert _top_in_view(page, "#results")
+        assert page.evaluate("scrollY") > 0  # the results lie below the form: the page moved
+        assert page.evaluate("document.activeElement.id") == "answer"
+        assert page.evaluate("document.activeElement.contains(document.getElementById('results'))")
+        # A refused value: the error summary is what comes into view, and takes the focus.
+        page.fill("#mass", "heavy")
+        page.fill("#sf", "lots")
+        page.click("button[type=submit]")
+        page.wait_for_selector(".error-summary")
+        assert _top_in_view(page, ".error-summary")
+        assert page.evaluate("document.activeElement.id") == "answer"
+        assert page.evaluate("document.activeElement.querySelector('.error-summary') !== null")
+    finally:
+        context.close()
+
+
+def _overflow(page: Any) -> list[str]:
+    """Return the elements whose right edge lies beyond the viewport, and the page's width."""
+    return list(
+        page.evaluate(
+            """() => {
+              const out = [];
+              if (document.documentElement.scrollWidth > innerWidth)
+                out.push('scrollWidth ' + document.documentElement.scrollWidth);
+              for (const e of document.body.querySelectorAll('*')) {
+                const r = e.getBoundingClientRect();
+                if (r.width > 0 && r.right > innerWidth + 0.5)
+                  out.push(e.tagName + '#' + e.id + '.' + e.className + ' ' + Math.round(r.right));
+              }
+              return out;
+            }"""
+        )
+    )
+
+
+def test_at_390_px_nothing_is_wider_than_the_screen(browser: Any, server: str) -> None:
+    context = browser.new_context(viewport={"width": 390, "height": 844})
+    page = context.new_page()
+    try:
+        page.goto(f"{server}/")
+        page.click("details.advanced summary")
+        page.check("input[name=pace][value=custom]")
+        assert _overflow(page) == []
+        page.goto(f"{server}/?mass=82&height=181&sex=female&gear=100&seat=45&thigh_mass=12")
+        page.wait_for_selector("#results")
+        assert _overflow(page) == []
+        assert _serious(page) == []
+        page.goto(f"{server}/?mass=heavy&height=181&sex=female&thigh_mass=x")
+        assert _overflow(page) == []
+    finally:
+        context.close()
+
+
+#: Every caution the estimator gives at once (floor_pulls excepted: it replaces the balance
+#: one): Winter's male table for a woman, BMI 43, a height outside the equation's range,
+#: overrides the equation misses, segments heavier than the body, a backward phase 1 and a
+#: centre of pressure off the feet; with a gearbox, a seat height and Advanced values.
+WORST = {
+    "mass": "200",
+    "height": "215",
+    "sex": "female",
+    "table": "winter_2009",
+    "gear": "100",
+    "seat": "50",
+    "pace": "very_slow",
+    "trajectory": "joint_minimum_jerk",
+    "shank_mass": "9",
+    "thigh_mass": "29",
+    "hat_mass": "120",
+    "hat_length": "1.0",
+    "foot_toe": "0.25",
+    "standing_hip": "5",
+    "seat_off_hip": "75",
+}
+
+
+@pytest.mark.parametrize(
+    ("query", "warnings"),
+    [
+        ({"mass": "200", "height": "175", "sex": "male", "gear": "100", "seat": "45"}, 1),
+        (WORST, 7),
+    ],
+    ids=["issue-18", "every-warning"],
+)
+def test_the_printed_report_keeps_to_two_pages(
+    page: Any, server: str, tmp_path: Path, query: dict[str, str], warnings: int
+) -> None:
+    page.goto(f"{server}/?{urllib.parse.urlencode(query)}")
+    page.wait_for_selector("#results")
+    assert page.locator(".warnings li").count() == warnings
+    pages = _printed(page, tmp_path)
+    assert len(pages) <= 2
+    text = " ".join(p.extract_text() for p in pages)
+    assert "Before you use these numbers" in text
+    assert "Inputs and assumptions" in text
+    # Every value entered under Advanced is in the record, marked as entered.
+    entered = [k for k in query if k in ("shank_mass", "thigh_mass", "hat_mass", "hat_length", "foot_toe")]
+    assert text.count("(entered; table") == len(entered)
+    assert text.count("(entered)") == len([k for k in query if k in ("standing_hip", "seat_off_hip")])
+
+
+def _printed(page: Any, tmp_path: Path) -> list[Any]:
+    """Return the pages of the page printed to A4, as the print dialog would."""
+    page.emulate_media(media="print")
+    page.pdf(path=str(tmp_path / "report.pdf"), format="A4", print_background=True)
+    return list(PdfReader(str(tmp_path / "report.pdf")).pages)
+
+
+def test_the_report_carries_patient_and_clinician_typed_on_screen_only(
+    page: Any, server: str, tmp_path: Path
+) -> None:
+    page.goto(f"{server}/?mass=82&height=181&sex=female")
+    page.fill("#report-patient", "Ref 4711")
+    page.fill("#report-clinician", "Dr Ada Example")
+    page.fill("#mass", "83")
+    page.click("button[type=submit]")  # a new calculation: the lines were never in the form
+    page.wait_for_selector("#results")
+    assert "4711" not in page.url
+    assert "Ada" not in page.url
+    page.fill("#report-patient", "Ref 4711")
+    page.fill("#report-clinician", "Dr Ada Example")
+    text = " ".join(p.extract_text() for p in _printed(page, tmp_path))
+    assert "Ref 4711" in text
+    assert "Dr Ada Example" in text
+    assert not [u for u in page.requests if "4711" in u or "Ada" in u]  # never sent

@@ -122,7 +122,7 @@ def test_imperial_units_convert_exactly() -> None:
             metric, "ratings", joint, "rated_peak_torque_nm"
         )
     text = imperial.select_one(".assumptions").get_text()  # type: ignore[union-attr]
-    assert "75.0 kg (165.3 lb), 1.750 m" in text
+    assert "165.34669663 lb (75.0 kg), 5 ft 8.8976378 in (175.0 cm)" in text  # as typed, then metric
 
 
 @pytest.mark.parametrize(
@@ -315,3 +315,84 @@ def test_rise_means_phase_two_and_sit_to_stand_the_whole_motion() -> None:
     totals = {float(t) for t in re.findall(r"sit-to-stand (?:of )?(\d+(?:\.\d+)?) s", text)}
     assert 3.0 in totals
     assert totals <= {1.5, 2.0, 3.0, 4.5}
+
+
+IMPERIAL_QUERY = {
+    "mass": "264",
+    "mass_unit": "lb",
+    "height_unit": "ftin",
+    "height_ft": "6",
+    "height_in": "1",
+    "sex": "male",
+    "seat": "18",
+    "seat_unit": "in",
+}
+
+
+def test_the_result_page_shows_each_value_in_the_other_unit_without_script() -> None:
+    # 264 lb x 0.45359237 = 119.748 kg; 73 in x 2.54 = 185.42 cm; 18 in = 45.72 cm.
+    soup = _soup(IMPERIAL_QUERY)
+    beside = {str(p["id"]): p.get_text(" ", strip=True) for p in soup.select("#calculator .conversion")}
+    assert beside == {
+        "mass-conversion": "264 lb = 119.7 kg",
+        "height-conversion": "6 ft 1 in = 185.4 cm",
+        "seat-conversion": "18 in = 45.7 cm",
+    }
+    assert soup.select_one("#mass")["value"] == "264"  # type: ignore[index]
+    metric = _soup({**DEFAULT_QUERY, "seat": "45"})
+    beside = {str(p["id"]): p.get_text(" ", strip=True) for p in metric.select("#calculator .conversion")}
+    assert beside == {
+        "mass-conversion": "75 kg = 165.3 lb",
+        "height-conversion": "175 cm = 5 ft 8.9 in",
+        "seat-conversion": "45 cm = 17.7 in",
+    }
+
+
+def test_the_report_echoes_the_inputs_in_the_units_entered() -> None:
+    soup = _soup(IMPERIAL_QUERY)
+    text = soup.select_one(".assumptions").get_text(" ", strip=True)  # type: ignore[union-attr]
+    assert "264 lb (119.7 kg), 6 ft 1 in (185.4 cm), male" in text
+    assert "seat 18 in (45.7 cm)" in text
+
+
+ADVANCED = {
+    "thigh_mass": "11.5",
+    "hat_length": "0,9",
+    "shank_inertia": "0.05",
+    "foot_toe": "0.2",
+    "seated_knee": "100",
+    "standing_hip": "5",
+    "seat_off_hip": "115",
+}
+
+
+def test_the_report_lists_every_value_entered_under_advanced() -> None:
+    soup = _soup({**DEFAULT_QUERY, **ADVANCED})
+    entered = soup.select(".assumptions .entered li")
+    texts = [li.get_text(" ", strip=True) for li in entered]
+    assert len(texts) == len(ADVANCED)
+    # The table values of the blank form's placeholders (de Leva 1996 Table 4 for the 75 kg,
+    # 1.75 m man): thigh 14.16 % of 75 kg = 10.62 kg per leg.
+    assert "Thigh mass 11.5 kg (entered; table 10.62 kg)" in texts
+    assert "Trunk (HAT) length 0.9 m (entered; table 0.8506 m)" in texts
+    assert "Toe tip from the ankle 0.2 m (entered; table 0.2075 m)" in texts
+    assert "Seated knee flexion 100° (entered)" in texts
+    assert "Standing hip flexion 5° (entered)" in texts
+    assert "Seat-off hip flexion 115° (entered)" in texts
+    plain = _soup(DEFAULT_QUERY).select_one(".assumptions")
+    assert plain is not None
+    assert "entered" not in plain.get_text()
+
+
+def test_the_report_has_lines_for_patient_and_clinician_that_are_never_sent() -> None:
+    soup = _soup(DEFAULT_QUERY)
+    lines = soup.select("#results .report-ids input")
+    assert [str(i["id"]) for i in lines] == ["report-patient", "report-clinician"]
+    for line in lines:
+        assert not line.has_attr("name")
+        assert not line.has_attr("form")
+        assert line.find_parent("form") is None
+        assert line["autocomplete"] == "off"
+        label = soup.select_one(f"label[for={line['id']}]")
+        assert label is not None
+        assert label.get_text(strip=True)

@@ -381,3 +381,92 @@ def field_for(path: str, values: Mapping[str, str]) -> str:
         if f.path == path:
             return f.name
     return "mass"
+
+
+def _feet_inches(metres: float) -> str:
+    """Return a length in feet and inches to 0.1 in: "5 ft 8.9 in"."""
+    tenths = round(metres / M_PER_IN * 10)  # whole tenths of an inch, so 11.96 in is 1 ft 0.0 in
+    feet, rest = divmod(tenths, 120)
+    return f"{feet} ft {rest / 10:.1f} in"
+
+
+def conversions(values: Mapping[str, str]) -> dict[str, tuple[str, str]]:
+    """Return each unit-switchable value as typed, with its unit, and in the other unit.
+
+    Keys are "mass", "height" and "seat", present when the value reads as a number:
+    ("264 lb", "119.7 kg"), ("6 ft 1 in", "185.4 cm"), ("18 in", "45.7 cm"). The page
+    shows them beside the fields and in the report, so the technician sees what a unit means
+    for the number they typed; static/app.js writes the same as they type.
+    """
+
+    def read(name: str) -> tuple[str, float] | None:
+        text = values.get(name, "").strip().replace(",", ".")
+        try:
+            value = float(text)
+        except ValueError:
+            return None
+        return (text, value) if math.isfinite(value) else None
+
+    out: dict[str, tuple[str, str]] = {}
+    mass = read("mass")
+    if mass is not None:
+        text, value = mass
+        if values.get("mass_unit") == "lb":
+            out["mass"] = (f"{text} lb", f"{value * KG_PER_LB:.1f} kg")
+        else:
+            out["mass"] = (f"{text} kg", f"{value / KG_PER_LB:.1f} lb")
+    unit = values.get("height_unit")
+    if unit == "ftin":
+        feet, inches = read("height_ft"), read("height_in")
+        if feet is not None or inches is not None:
+            typed = " ".join(
+                f"{part[0]} {u}" for part, u in ((feet, "ft"), (inches, "in")) if part is not None
+            )
+            total_in = (feet[1] if feet else 0.0) * 12.0 + (inches[1] if inches else 0.0)
+            out["height"] = (typed, f"{total_in * M_PER_IN * 100:.1f} cm")
+    else:
+        height = read("height")
+        if height is not None:
+            text, value = height
+            metres = value / 100 if unit == "cm" else value
+            out["height"] = (f"{text} {'cm' if unit == 'cm' else 'm'}", _feet_inches(metres))
+    seat = read("seat")
+    if seat is not None:
+        text, value = seat
+        if values.get("seat_unit") == "in":
+            out["seat"] = (f"{text} in", f"{value * M_PER_IN * 100:.1f} cm")
+        else:
+            out["seat"] = (f"{text} cm", f"{value / (M_PER_IN * 100):.1f} in")
+    return out
+
+
+@dataclass(frozen=True)
+class Entered:
+    """A value typed under Advanced, for the report: it replaced a table value or a default.
+
+    Attributes
+    ----------
+    label : str
+        The field's label.
+    value : str
+        The number as typed (a decimal comma read as a point).
+    unit : str
+        Its unit.
+    table : str or None
+        The table's value it replaced, in the same unit; None for postures (defaults or
+        solved angles, in the postures row of the report).
+    """
+
+    label: str
+    value: str
+    unit: str
+    table: str | None
+
+
+def entered_advanced(values: Mapping[str, str], table: Mapping[str, str]) -> list[Entered]:
+    """Return the values typed under Advanced in the form's order, each with its table value."""
+    return [
+        Entered(f.label, values[f.name].replace(",", "."), f.unit, table.get(f.name))
+        for f in (*SEGMENT_FIELDS, *POSTURE_FIELDS)
+        if values.get(f.name)
+    ]

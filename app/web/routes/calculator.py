@@ -118,11 +118,23 @@ def _what_if(
     return rows
 
 
-def result_context(estimate_request: EstimateRequest, result: PageResult) -> dict[str, Any]:
-    """Return what the results part of a page (``_results.html``) shows."""
+def result_context(
+    estimate_request: EstimateRequest, result: PageResult, form: forms.Form | None = None
+) -> dict[str, Any]:
+    """Return what the results part of a page (``_results.html``) shows.
+
+    With the calculator's ``form``, the report also gives the values as typed, in their
+    units, and every value typed under Advanced beside the table value it replaced.
+    """
     rating = estimate_request.rating
     balance = result.response.balance
+    entered, conversions = [], {}
+    if form is not None:
+        entered = forms.entered_advanced(form.values, _table_values(estimate_request.patient))
+        conversions = forms.conversions(form.values)
     return {
+        "entered": entered,
+        "conversions": conversions,
         "result": result.response,
         "request_model": estimate_request,
         "governing": result.governing,
@@ -162,10 +174,11 @@ async def index(request: Request) -> Response:
         "law_heights": HEIGHT_RANGE_M,
         "law_durations": DURATION_RANGE_S,
         "query": request.url.query,
+        "conversions": forms.conversions(form.values) if form.submitted else {},
         "result": None,
     }
     if result is not None and estimate_request is not None:
-        context.update(result_context(estimate_request, result))
+        context.update(result_context(estimate_request, result, form))
     status = 422 if form.errors else 200
     response: Response = TEMPLATES.TemplateResponse(request, "index.html", context, status_code=status)
     if form.submitted:
