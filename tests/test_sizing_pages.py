@@ -170,3 +170,18 @@ def test_a_favicon() -> None:
     assert icon is not None
     assert client.get(str(icon["href"])).status_code == 200
     assert client.get("/favicon.ico").status_code == 200
+
+
+def test_every_sizing_page_names_the_field_a_non_number_was_typed_in() -> None:
+    # Two non-numbers on one page never give two identical lines: each names its field.
+    pages = (
+        client.get("/population?mass_min=x&mass_max=y&height_min=150&height_max=200&sex=male&pace=typical"),
+        client.post(f"/motors?{QUERY}", data={**MOTOR_FORM, "m_cont": "x", "m_speed": "y"}),
+        client.get(f"/simulate?{QUERY}&run=1&knee_peak=x&hip_peak=y"),
+    )
+    for page in pages:
+        assert page.status_code == 422
+        lines = [" ".join(li.get_text().split()) for li in _soup(page.text).select(".error-summary li")]
+        assert len(lines) >= 2, lines
+        assert len(set(lines)) == len(lines), lines
+        assert all(re.match(r"^Enter the [a-z' -]+ as a number\.$", line) for line in lines), lines

@@ -279,6 +279,26 @@ def _number(form: Form, name: str) -> float | None:
     return value
 
 
+def page_number(text: str, noun: str, name: str, errors: dict[str, str]) -> float | None:
+    """Return a number typed on a sizing page (decimal comma accepted), None when empty.
+
+    Refused, ``errors[name]`` says so naming the field by ``noun`` ("the heaviest body
+    mass"), as the calculator's own messages do, so two refusals never read the same.
+    """
+    text = text.strip().replace(",", ".")
+    if not text:
+        return None
+    try:
+        value = float(text)
+    except ValueError:
+        errors.setdefault(name, f"Enter {noun} as a number.")
+        return None
+    if not math.isfinite(value):
+        errors.setdefault(name, f"Enter {noun} as a finite number.")
+        return None
+    return value
+
+
 def _height_m(form: Form) -> float | None:
     if form.values["height_unit"] == "ftin":
         feet, inches = _number(form, "height_ft"), _number(form, "height_in")

@@ -8,7 +8,6 @@ the recorded angles drawn over the modelled ones.
 
 from __future__ import annotations
 
-import math
 from datetime import UTC, datetime
 from typing import Any
 
@@ -25,21 +24,6 @@ from estimator.recorded import DEFAULT_CUTOFF_HZ
 
 router = APIRouter(include_in_schema=False)
 MAX_UPLOAD_BYTES = 10_000_000
-
-
-def _number(text: str, field: str, errors: dict[str, str]) -> float | None:
-    text = text.strip().replace(",", ".")
-    if not text:
-        return None
-    try:
-        value = float(text)
-    except ValueError:
-        errors[field] = "Enter a number."
-        return None
-    if not math.isfinite(value):
-        errors[field] = "Enter a finite number."
-        return None
-    return value
 
 
 @router.api_route("/recorded", methods=["GET", "POST"], response_class=HTMLResponse)
@@ -84,8 +68,8 @@ async def recorded_page(request: Request) -> Response:
         "form": forms.Form(values={**patient_form.values, **values}, errors=errors),
     }
     if estimate_request is not None and text is not None and not errors:
-        seat_off = _number(values["seat_off"], "seat_off", errors)
-        cutoff = _number(values["cutoff"], "cutoff", errors)
+        seat_off = forms.page_number(values["seat_off"], "the seat-off time", "seat_off", errors)
+        cutoff = forms.page_number(values["cutoff"], "the cut-off frequency", "cutoff", errors)
         if not errors:
             try:
                 recording = recording_from_upload(name, text)

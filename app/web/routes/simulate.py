@@ -10,7 +10,6 @@ simulation takes a few tenths of a second.
 
 from __future__ import annotations
 
-import math
 from datetime import UTC, datetime
 from typing import Any, Final
 
@@ -50,32 +49,25 @@ def _shown(key: str, value: float | None) -> str:
     return f"{100 * value:.4g}" if key == "gear_efficiency" else f"{value:.6g}"
 
 
-def _number(values: dict[str, str], name: str, errors: dict[str, str]) -> float | None:
-    text = values.get(name, "").replace(",", ".")
-    if not text:
-        return None
-    try:
-        x = float(text)
-    except ValueError:
-        errors[name] = "Enter a number."
-        return None
-    if not math.isfinite(x):
-        errors[name] = "Enter a finite number."
-        return None
-    return x
-
-
 def _request(values: dict[str, str], estimate_request: Any, errors: dict[str, str]) -> SimulateRequest | None:
     """Return the simulation the form describes, or None with ``errors`` filled."""
     motors: dict[str, dict[str, Any]] = {}
     for joint in JOINTS:
         motor: dict[str, Any] = {"name": f"{joint} motor"}
-        for suffix, key, _, _ in MOTOR_FIELDS:
-            x = _number(values, f"{joint}_{suffix}", errors)
+        for suffix, key, label, _ in MOTOR_FIELDS:
+            noun = f"the {joint} motor's {label.lower().removesuffix(' (optional)')}"
+            x = forms.page_number(values.get(f"{joint}_{suffix}", ""), noun, f"{joint}_{suffix}", errors)
             if x is not None:
                 motor[key] = gear_efficiency(x) if suffix == "eff" else x
         motors[joint] = motor
-    control = {name: _number(values, name, errors) for name in ("bandwidth", "damping", "rate")}
+    control = {
+        name: forms.page_number(values.get(name, ""), noun, name, errors)
+        for name, noun in (
+            ("bandwidth", "the bandwidth"),
+            ("damping", "the damping ratio"),
+            ("rate", "the sample rate"),
+        )
+    }
     if errors:
         return None
     body = {

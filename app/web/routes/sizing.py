@@ -6,7 +6,6 @@ its template; a refused value re-shows the form with the message beside the fiel
 
 from __future__ import annotations
 
-import math
 from datetime import UTC, datetime
 from typing import Any, Final
 
@@ -52,6 +51,16 @@ MOTOR_FIELDS: Final = (
     ("m_inertia", "rotor_inertia_kg_m2", "Rotor inertia", "kg·m²"),
     ("m_power", "max_power_w", "Power limit", "W"),
 )
+#: How messages name the population form's fields.
+POPULATION_NOUNS: Final = {
+    "mass_min": "the lightest body mass",
+    "mass_max": "the heaviest body mass",
+    "height_min": "the shortest height",
+    "height_max": "the tallest height",
+    "assist": "the assist level",
+    "sf": "the safety factor",
+    **{f"cap_{j}": f"the {j}'s rated peak torque" for j in ("ankle", "knee", "hip")},
+}
 #: Each motor criterion in words, for the verdicts ("fails: power 21 % short").
 CHECK_WORDS: Final = {
     "peak_torque_nm": "peak torque",
@@ -123,18 +132,8 @@ def sweep_page(request: Request) -> Response:
 
 def _population_request(values: dict[str, Any], errors: dict[str, str]) -> PopulationRequest | None:
     def number(name: str, scale: float = 1.0) -> float | None:
-        text = str(values.get(name, "")).strip().replace(",", ".")
-        if not text:
-            return None
-        try:
-            x = float(text)
-        except ValueError:
-            errors[name] = "Enter a number."
-            return None
-        if not math.isfinite(x):
-            errors[name] = "Enter a finite number."
-            return None
-        return x * scale
+        x = forms.page_number(str(values.get(name, "")), POPULATION_NOUNS[name], name, errors)
+        return None if x is None else x * scale
 
     body: dict[str, Any] = {
         "body_mass_kg": {"min": number("mass_min"), "max": number("mass_max")},
@@ -222,19 +221,10 @@ def _motor_form(values: dict[str, str], errors: dict[str, str]) -> MotorIn | Non
     if not values.get("m_peak"):
         return None
     body: dict[str, Any] = {"name": values.get("m_name") or "candidate"}
-    for field, key, _, _ in MOTOR_FIELDS[1:]:
-        text = values.get(field, "").replace(",", ".")
-        if not text:
-            continue
-        try:
-            x = float(text)
-        except ValueError:
-            errors[field] = "Enter a number."
-            continue
-        if not math.isfinite(x):
-            errors[field] = "Enter a finite number."
-            continue
-        body[key] = gear_efficiency(x) if field == "m_eff" else x
+    for field, key, label, _ in MOTOR_FIELDS[1:]:
+        x = forms.page_number(values.get(field, ""), "the motor's " + label.lower(), field, errors)
+        if x is not None:
+            body[key] = gear_efficiency(x) if field == "m_eff" else x
     if errors:
         return None
     try:
