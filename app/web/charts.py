@@ -436,7 +436,7 @@ def angle_chart(
         )
     return AngleChart(
         width=width,
-        height=top + 3 * (panel + gap),
+        height=top + 3 * (panel + gap) + 6,  # room below the axis title
         panels=panels,
         time_ticks=[Tick(x_of(tick), _label(tick)) for tick in _ticks(0.0, t_end, 6)],
     )
@@ -506,7 +506,7 @@ def limit_chart(
         )
     return LimitChart(
         width=width,
-        height=top + 3 * (panel + gap),
+        height=top + 3 * (panel + gap) + 6,  # room below the axis title
         panels=panels,
         seat_off_at=x_of(seat_off_s),
         hold_at=x_of(hold_s),
