@@ -26,6 +26,7 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from app.api import router as api_router
 from app.api.coalescer import Coalescer
+from app.api.responses import EXTRA_COMPONENTS
 from app.contract.problems import (
     MEDIA_TYPE,
     FieldProblem,
@@ -93,14 +94,11 @@ def _openapi(app: FastAPI) -> dict[str, Any]:
             title=app.title, version=app.version, description=app.description, routes=app.routes
         )
         components = schema.setdefault("components", {}).setdefault("schemas", {})
-        components.update(
-            Problem.model_json_schema(ref_template="#/components/schemas/{model}").get("$defs", {})
-        )
-        components["Problem"] = {
-            k: v
-            for k, v in Problem.model_json_schema(ref_template="#/components/schemas/{model}").items()
-            if k != "$defs"
-        }
+        for model in EXTRA_COMPONENTS:  # those the routes define already are kept as they are
+            extra = model.model_json_schema(ref_template="#/components/schemas/{model}")
+            for name, definition in extra.pop("$defs", {}).items():
+                components.setdefault(name, definition)
+            components.setdefault(model.__name__, extra)
         app.openapi_schema = schema
     return app.openapi_schema
 

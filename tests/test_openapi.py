@@ -10,6 +10,8 @@ left out.
 
 from __future__ import annotations
 
+import json
+import re
 from collections import Counter
 from typing import Any
 
@@ -51,3 +53,54 @@ def test_every_schema_field_is_described() -> None:
     ]
     assert missing == []
     assert spec["components"]["schemas"]["EstimateRequest"]["examples"]
+
+
+def _refs(node: Any) -> list[str]:
+    """Return every "$ref" value anywhere under ``node``."""
+    if isinstance(node, dict):
+        own = [node["$ref"]] if isinstance(node.get("$ref"), str) else []
+        return own + [ref for value in node.values() for ref in _refs(value)]
+    if isinstance(node, list):
+        return [ref for value in node for ref in _refs(value)]
+    return []
+
+
+def _resolve(document: dict[str, Any], ref: str) -> Any:
+    """Return what a local JSON pointer ("#/components/schemas/Patient") points at, or None."""
+    node: Any = document
+    for part in ref.removeprefix("#/").split("/"):
+        part = part.replace("~1", "/").replace("~0", "~")
+        if not isinstance(node, dict) or part not in node:
+            return None
+        node = node[part]
+    return node
+
+
+def test_every_ref_resolves() -> None:
+    spec = app.openapi()
+    refs = _refs(spec)
+    assert len(refs) > 50  # the walk reached the paths and the components
+    assert all(ref.startswith("#/") for ref in refs)  # nothing is fetched from elsewhere
+    assert [ref for ref in refs if _resolve(spec, ref) is None] == []
+
+
+def test_every_schema_a_description_names_is_defined() -> None:
+    """A reader told to send "MotorCsvRequest as JSON text" finds MotorCsvRequest in the document."""
+    spec = app.openapi()
+    text = json.dumps(spec)
+    named = set(re.findall(r"\b[A-Z][A-Za-z]*(?:Request|Response)\b", text))
+    assert {"EstimateRequest", "MotorCsvRequest"} <= named
+    assert sorted(named - set(spec["components"]["schemas"])) == []
+
+
+@pytest.mark.parametrize(
+    ("path", "schema"),
+    [("/api/v1/motor-check/csv", "MotorCsvRequest"), ("/api/v1/estimate/recorded", "EstimateRequest")],
+)
+def test_json_part_of_an_upload_carries_its_schema(path: str, schema: str) -> None:
+    spec = app.openapi()
+    body = spec["paths"][path]["post"]["requestBody"]["content"]["multipart/form-data"]["schema"]
+    part = _resolve(spec, body["$ref"])["properties"]["request"]
+    assert part["contentMediaType"] == "application/json"
+    assert part["contentSchema"] == {"$ref": f"#/components/schemas/{schema}"}
+    assert _resolve(spec, part["contentSchema"]["$ref"])["properties"]  # a model, not a stub

@@ -1,18 +1,32 @@
-"""The problem responses the API's routes declare in the OpenAPI document."""
+"""What the API's routes declare in the OpenAPI document beyond their bodies and answers."""
 
 from __future__ import annotations
 
 from typing import Any, Final
 
-from app.contract.problems import MEDIA_TYPE
+from pydantic import BaseModel
+
+from app.contract.problems import MEDIA_TYPE, Problem
+from app.contract.sizing import MotorCsvRequest
+
+#: Models the document defines though no route takes them as its JSON body: the problem
+#: shape, and the JSON text sent as a part of an upload.
+EXTRA_COMPONENTS: Final[tuple[type[BaseModel], ...]] = (Problem, MotorCsvRequest)
+
+
+def component(model: type[BaseModel]) -> dict[str, str]:
+    """Return the reference to ``model``'s schema among the document's components."""
+    return {"$ref": f"#/components/schemas/{model.__name__}"}
+
+
+def json_text(model: type[BaseModel]) -> dict[str, Any]:
+    """Return the JSON Schema keywords of a form part that is ``model`` as JSON text (OpenAPI 3.1)."""
+    return {"contentMediaType": "application/json", "contentSchema": component(model)}
 
 
 def problem(description: str) -> dict[str, Any]:
     """Return an OpenAPI response of the RFC 9457 problem document, described."""
-    return {
-        "description": description,
-        "content": {MEDIA_TYPE: {"schema": {"$ref": "#/components/schemas/Problem"}}},
-    }
+    return {"description": description, "content": {MEDIA_TYPE: {"schema": component(Problem)}}}
 
 
 #: Problem responses every API route can give.

@@ -8,7 +8,7 @@ from fastapi import APIRouter, Depends, File, Form, HTTPException, Request, Resp
 from pydantic import ValidationError
 
 from app.api.coalescer import Coalescer
-from app.api.responses import problem
+from app.api.responses import json_text, problem
 from app.api.uploads import json_part, text_file
 from app.contract.estimate import BatchItem, BatchRequest, BatchResponse, EstimateRequest, EstimateResponse
 from app.contract.problems import Problem, field_problems, from_input_error, invalid
@@ -114,7 +114,13 @@ def _refused(refusal: Problem) -> BatchItem:
     summary="Moments and ratings for a patient's own recorded rise",
 )
 def estimate_recorded_route(
-    request: Annotated[str, Form(description="EstimateRequest as JSON text; its motion is ignored.")],
+    request: Annotated[
+        str,
+        Form(
+            description="EstimateRequest as JSON text; its motion is ignored.",
+            json_schema_extra=json_text(EstimateRequest),
+        ),
+    ],
     file: Annotated[
         UploadFile,
         File(

@@ -6,6 +6,7 @@ from typing import Annotated, Final
 
 from fastapi import APIRouter, File, Form, UploadFile
 
+from app.api.responses import json_text
 from app.api.uploads import json_part, text_file
 from app.contract.problems import ProblemError, invalid
 from app.contract.sizing import (
@@ -57,7 +58,9 @@ def motor_check_route(body: MotorCheckRequest) -> MotorCheckResponse:
     summary="Candidate motors from an uploaded CSV",
 )
 def motor_check_csv(
-    request: Annotated[str, Form(description="MotorCsvRequest as JSON text.")],
+    request: Annotated[
+        str, Form(description="MotorCsvRequest as JSON text.", json_schema_extra=json_text(MotorCsvRequest))
+    ],
     file: Annotated[UploadFile, File(description="CSV with a header: " + ", ".join(MOTOR_COLUMNS) + ".")],
 ) -> MotorCheckResponse:
     """Return the motor check for the motors of a CSV file; bad rows are refused line by line."""
