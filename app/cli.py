@@ -15,16 +15,16 @@ import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
-from pydantic import ValidationError
-
 from app.contract.estimate import EstimateRequest
 from app.contract.problems import (
     FieldProblem,
     Problem,
+    ProblemError,
     from_engine_unavailable,
     from_input_error,
-    from_validation_error,
     invalid,
+    parsed_json,
+    validated,
 )
 from app.service.estimate import export_text, run
 from estimator.engine import EngineUnavailableError
@@ -54,9 +54,9 @@ def _answer(source: str, make: Callable[[EstimateRequest], str], output: str = "
         problem = FieldProblem(field="FILE", message=f"cannot read it: {exc.strerror}")
         return _fail(invalid([problem]))
     try:
-        text = make(EstimateRequest.model_validate_json(raw))
-    except ValidationError as exc:
-        return _fail(from_validation_error(exc))
+        text = make(validated(EstimateRequest, parsed_json(raw)))
+    except ProblemError as exc:
+        return _fail(exc.problem)
     except InputError as exc:
         return _fail(from_input_error(exc))
     except EngineUnavailableError as exc:

@@ -9,6 +9,7 @@ uvicorn's own access log, which would include query strings, is off (``make run`
 
 from __future__ import annotations
 
+import json
 import logging
 import sys
 import traceback
@@ -38,6 +39,7 @@ from app.contract.problems import (
     http_problem,
     invalid,
 )
+from app.contract.words import not_json
 from app.middleware import (
     ACCESS_LOG,
     BodyTooLargeError,
@@ -56,8 +58,7 @@ from estimator.estimate import estimate
 from estimator.inputs import EstimateInput
 
 ERROR_LOG: Final = logging.getLogger("sts_torque.error")
-#: For any body a JSON route cannot read as JSON: empty, malformed, not UTF-8, nested too deep.
-NOT_JSON: Final = "the request body is not valid JSON"
+EMPTY_BODY: Final = "The body is empty: send a JSON object"
 DESCRIPTION: Final = """
 Joint torques a powered prosthesis or exoskeleton needs for a patient to stand up from a
 chair: a three-link sagittal model (shank, thigh, head-arms-trunk) through a seated trunk
@@ -75,17 +76,46 @@ def _problem_response(problem: Problem, headers: Mapping[str, str] | None = None
     )
 
 
-def _not_json() -> Problem:
-    return invalid([FieldProblem(field="(body)", message=NOT_JSON)])
+def _body_problem(words: str) -> Problem:
+    return invalid([FieldProblem(field="(body)", message=words)])
 
 
-def _validation_problem(exc: RequestValidationError) -> Problem:
+def _unreadable(cause: BaseException | None) -> Problem:
+    """Return the problem for a JSON body the framework could not read (its 400)."""
+    if isinstance(cause, UnicodeDecodeError):
+        return _body_problem("The body is not UTF-8 text")
+    if isinstance(cause, RecursionError):
+        return _body_problem("The body nests too deep to be read")
+    return _body_problem("The body could not be read as JSON")
+
+
+def _request_schema(request: Request, where: str) -> dict[str, Any]:
+    """Return the JSON Schema the OpenAPI document gives this request's ``where`` ("body", "query").
+
+    Its components ride along, so the schema's references resolve; {} for a route the
+    document does not describe.
+    """
+    document = request.app.openapi()
+    operation = document["paths"].get(request.url.path, {}).get(request.method.lower(), {})
+    definitions = {"components": document.get("components", {})}
+    if where == "body":
+        content: dict[str, dict[str, Any]] = operation.get("requestBody", {}).get("content", {})
+        media = next(iter(content.values()), {})
+        return {**media.get("schema", {}), **definitions}
+    parameters = operation.get("parameters", [])
+    return {"properties": {p["name"]: p["schema"] for p in parameters if p["in"] == where}, **definitions}
+
+
+def _validation_problem(request: Request, exc: RequestValidationError) -> Problem:
     errors = exc.errors()
-    # An empty body reaches validation as a missing body, a malformed one as json_invalid.
-    if any(e["type"] == "json_invalid" or (e["type"] == "missing" and e["loc"] == ("body",)) for e in errors):
-        return _not_json()
-    problems = field_problems(errors, skip=1)
-    return invalid(problems or [FieldProblem(field="(body)", message="invalid request")])
+    for err in errors:
+        if err["type"] == "json_invalid" and isinstance(exc.body, str):  # where the parser stopped
+            return _body_problem(not_json(json.JSONDecodeError(err["ctx"]["error"], exc.body, err["loc"][1])))
+        if err["type"] == "missing" and err["loc"] == ("body",):
+            return _body_problem(EMPTY_BODY)
+    return invalid(
+        [p for err in errors for p in field_problems([err], _request_schema(request, err["loc"][0]), skip=1)]
+    )
 
 
 def _openapi(app: FastAPI) -> dict[str, Any]:
@@ -141,8 +171,8 @@ def _handle_problems(app: FastAPI, settings: Settings) -> None:
     """Answer every error, whatever raised it, with its RFC 9457 problem document."""
 
     @app.exception_handler(RequestValidationError)
-    async def _validation(_: Request, exc: RequestValidationError) -> JSONResponse:
-        return _problem_response(_validation_problem(exc))
+    async def _validation(request: Request, exc: RequestValidationError) -> JSONResponse:
+        return _problem_response(_validation_problem(request, exc))
 
     @app.exception_handler(InputError)
     async def _input(_: Request, exc: InputError) -> JSONResponse:
@@ -171,7 +201,7 @@ def _handle_problems(app: FastAPI, settings: Settings) -> None:
                 return await _too_large(request, exc.__cause__)
             if isinstance(exc.__cause__, BodyTooSlowError):
                 return await _too_slow(request, exc.__cause__)
-            return _problem_response(_not_json())
+            return _problem_response(_unreadable(exc.__cause__))
         return _problem_response(http_problem(exc.status_code, str(exc.detail)), exc.headers)
 
     @app.exception_handler(Exception)

@@ -99,7 +99,7 @@ def test_problems_for_bad_input() -> None:
     bad = {"patient": {"body_mass_kg": -1, "height_m": 1.75, "sex": "male"}}
     body = _problem(client.post("/api/v1/estimate", json=bad), 422)
     assert body["errors"] == [
-        {"field": "patient.body_mass_kg", "message": "Input should be greater than or equal to 10"}
+        {"field": "patient.body_mass_kg", "message": "body_mass_kg must be from 10 to 350 kg"}
     ]
     nan = '{"patient": {"body_mass_kg": NaN, "height_m": 1.75, "sex": "male"}}'
     r = client.post("/api/v1/estimate", content=nan, headers={"Content-Type": "application/json"})
@@ -114,9 +114,7 @@ def test_problems_for_bad_input() -> None:
     assert _problem(broken, 422)["errors"][0]["field"] == "(body)"
 
 
-NOT_JSON = [("(body)", "the request body is not valid JSON")]
-UNKNOWN = "unknown field; check the spelling against the contract"
-MISSING = "required field is missing"
+FIELDS = "check the spelling against its fields"
 
 
 @pytest.mark.parametrize(
@@ -124,29 +122,54 @@ MISSING = "required field is missing"
     [
         (
             b'{"patient": {"body_mass_kg": 75, "height_m": 1.75, "sex": "male"}, "colour": 1}',
-            [("colour", UNKNOWN)],
+            [
+                (
+                    "colour",
+                    f"colour is not a field of this request; {FIELDS}: patient, segments, motion, "
+                    "rating, include_profile, cross_check, include_simpler_models",
+                )
+            ],
         ),
         (
             b'{"patient": {"body_mass_kg": 75, "height_m": 1.75, "sex": "male", "age": 3}}',
-            [("patient.age", UNKNOWN)],
+            [
+                (
+                    "patient.age",
+                    f"age is not a field of patient; {FIELDS}: body_mass_kg, height_m, sex, anthropometry",
+                )
+            ],
         ),
         (
             b'{"patient": {"body_mass_kg": NaN, "height_m": 1.75, "sex": "male"}}',
-            [("patient.body_mass_kg", "must be a finite number (NaN and infinities are refused)")],
+            [
+                (
+                    "patient.body_mass_kg",
+                    "body_mass_kg must be a number from 10 to 350 kg (NaN and infinities are refused)",
+                )
+            ],
         ),
         (
             b'{"patient": {"body_mass_kg": "75", "height_m": 1.75, "sex": "male"}}',
-            [("patient.body_mass_kg", "must be a number")],
+            [("patient.body_mass_kg", "body_mass_kg must be a number from 10 to 350 kg")],
         ),
-        (b'{"patient": {"body_mass_kg": 75}}', [("patient.height_m", MISSING), ("patient.sex", MISSING)]),
-        (b"{}", [("patient", MISSING)]),
-        (b'{"patient": ', NOT_JSON),
-        (b"", NOT_JSON),
-        (b'{"patient": {"body_mass_kg": 75, "height_m": 1.75, "sex": "m\xffale"}}', NOT_JSON),
-        (b'{"patient": ' + b"[" * 100_000 + b"]" * 100_000 + b"}", NOT_JSON),
-        (b"[]", [("(body)", "must be a JSON object")]),
-        (b"null", [("(body)", "must be a JSON object")]),
-        (b'{"patient": []}', [("patient", "must be a JSON object")]),
+        (
+            b'{"patient": {"body_mass_kg": 75}}',
+            [("patient.height_m", "height_m is required"), ("patient.sex", "sex is required")],
+        ),
+        (b"{}", [("patient", "patient is required")]),
+        (b'{"patient": ', [("(body)", "The body is not valid JSON: line 1, column 13: Expecting value")]),
+        (b"", [("(body)", "The body is empty: send a JSON object")]),
+        (
+            b'{"patient": {"body_mass_kg": 75, "height_m": 1.75, "sex": "m\xffale"}}',
+            [("(body)", "The body is not UTF-8 text")],
+        ),
+        (
+            b'{"patient": ' + b"[" * 100_000 + b"]" * 100_000 + b"}",
+            [("(body)", "The body nests too deep to be read")],
+        ),
+        (b"[]", [("(body)", "The body must be a JSON object {...}")]),
+        (b"null", [("(body)", "The body must be a JSON object {...}")]),
+        (b'{"patient": []}', [("patient", "patient must be a JSON object {...}")]),
     ],
 )
 @pytest.mark.parametrize("path", ["/api/v1/estimate", "/api/v1/export/urdf"])

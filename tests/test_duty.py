@@ -169,7 +169,7 @@ def test_csv_rows_refused_line_by_line() -> None:
     assert [m.name for m in motors] == ["ok", "fine"]
     assert motors[1].rotor_inertia_kg_m2 == 2e-5
     fields = [p.field for p in problems]
-    assert fields == ["file.line_3.peak_torque_nm", "file.line_5.row", "file.line_6.max_speed_rpm"]
+    assert fields == ["file.line_3.peak_torque_nm", "file.line_5", "file.line_6.max_speed_rpm"]
     assert "continuous_torque_nm must not exceed peak_torque_nm" in problems[1].message
     _, header = motors_from_csv("name,torque\nx,1\n")
     assert header[0].field == "file.line_1"

@@ -5,9 +5,9 @@ from __future__ import annotations
 from typing import TypeVar
 
 from fastapi import UploadFile
-from pydantic import BaseModel, ValidationError
+from pydantic import BaseModel
 
-from app.contract.problems import FieldProblem, ProblemError, field_problems, invalid
+from app.contract.problems import FieldProblem, ProblemError, invalid, parsed_json, validated
 
 Part = TypeVar("Part", bound=BaseModel)
 
@@ -18,15 +18,10 @@ def json_part(model: type[Part], text: str, name: str) -> Part:
     Raises
     ------
     ProblemError
-        422 naming each refused field under ``name`` (``request.patient.sex``).
+        422 on ``name`` when it is not JSON (line and column), or naming each refused field
+        under it (``request.patient.sex``).
     """
-    try:
-        return model.model_validate_json(text)
-    except ValidationError as exc:
-        problems = field_problems(exc.errors(include_url=False, include_input=False))
-        raise ProblemError(
-            invalid([FieldProblem(field=f"{name}.{p.field}", message=p.message) for p in problems])
-        ) from None
+    return validated(model, parsed_json(text, name), prefix=name, whole=f"the {name} part")
 
 
 def text_file(file: UploadFile, limit_bytes: int) -> str:

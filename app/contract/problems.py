@@ -6,17 +6,20 @@ A problem names each offending field by its dotted path in the contract
 
 from __future__ import annotations
 
+import json
 from collections.abc import Iterable, Mapping, Sequence
-from typing import Any, Final
+from typing import Any, Final, TypeVar
 
 from pydantic import BaseModel, Field, ValidationError
 
+from app.contract.words import KEY, message, model_schema, not_json
 from estimator.engine import EngineUnavailableError
 from estimator.errors import InputError
 
 MEDIA_TYPE: Final = "application/problem+json"
 INVALID_TYPE: Final = "urn:sts-torque:problem:invalid-request"
 ENGINE_TYPE: Final = "urn:sts-torque:problem:engine-unavailable"
+Model = TypeVar("Model", bound=BaseModel)
 
 
 class FieldProblem(BaseModel):
@@ -36,37 +39,70 @@ class Problem(BaseModel):
     errors: list[FieldProblem] = Field(default_factory=list, description="Each refused field.")
 
 
-#: Clearer words for pydantic's error types (its own message is kept otherwise).
-_MESSAGES: Final[Mapping[str, str]] = {
-    "extra_forbidden": "unknown field; check the spelling against the contract",
-    "missing": "required field is missing",
-    "finite_number": "must be a finite number (NaN and infinities are refused)",
-    "float_type": "must be a number",
-    "bool_type": "must be true or false",
-    "model_type": "must be a JSON object",
-    "model_attributes_type": "must be a JSON object",
-    "json_invalid": "the request body is not valid JSON",
-    "json_type": "the request body must be a JSON object",
-}
-
-
 def dotted(loc: Sequence[int | str]) -> str:
-    """Return a pydantic error location as a dotted path ('' for the whole body)."""
-    return ".".join(str(part) for part in loc)
+    """Return a pydantic error location as a dotted path ('' for the whole body).
+
+    A dict key refused for its name (``coverage.knee2.[key]``) is named by the key alone.
+    """
+    return ".".join(str(part) for part in loc if part != KEY)
 
 
-def field_problems(errors: Iterable[Mapping[str, Any]], skip: int = 0) -> list[FieldProblem]:
-    """Return pydantic error dicts as field problems, dropping ``skip`` leading loc parts."""
+def field_problems(
+    errors: Iterable[Mapping[str, Any]],
+    schema: Mapping[str, Any] | None = None,
+    skip: int = 0,
+    prefix: str = "",
+    whole: str = "the body",
+) -> list[FieldProblem]:
+    """Return pydantic error dicts as field problems in the product's words.
+
+    ``schema`` is the JSON Schema the locations are relative to, once ``skip`` leading parts
+    are dropped: it gives each message the field's whole range. ``prefix`` goes before every
+    field's path (``request`` for a form part); ``whole`` names the value of an empty path.
+    """
     out = []
     for err in errors:
         loc = tuple(err.get("loc", ()))[skip:]
-        kind = str(err.get("type", ""))
-        message = _MESSAGES.get(kind, str(err.get("msg", "invalid value")))
-        if kind == "literal_error":
-            expected = err.get("ctx", {}).get("expected", "")
-            message = f"must be one of {expected}"
-        out.append(FieldProblem(field=dotted(loc) or "(body)", message=message))
+        path = ".".join(p for p in (prefix, dotted(loc)) if p)
+        text = message({**err, "loc": loc}, schema or {}, whole)
+        out.append(FieldProblem(field=path or "(body)", message=text))
     return out
+
+
+def validated(model: type[Model], value: Any, prefix: str = "", whole: str = "the body") -> Model:
+    """Return ``value`` (parsed JSON) validated as ``model``.
+
+    Raises
+    ------
+    ProblemError
+        422 naming each refused field, under ``prefix`` when given.
+    """
+    try:
+        return model.model_validate(value)
+    except ValidationError as exc:
+        errors = exc.errors(include_url=False, include_input=False)
+        problems = field_problems(errors, model_schema(model), prefix=prefix, whole=whole)
+        raise ProblemError(invalid(problems)) from None
+
+
+def parsed_json(text: str | bytes, field: str = "(body)") -> Any:
+    """Return the value of JSON ``text``.
+
+    Raises
+    ------
+    ProblemError
+        422 on ``field`` saying where the text stops being JSON (line and column).
+    """
+    what = "The body" if field == "(body)" else field
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as exc:
+        words = not_json(exc, what)
+    except UnicodeDecodeError:
+        words = f"{what} is not UTF-8 text"
+    except RecursionError:
+        words = f"{what} nests too deep to be read"
+    raise ProblemError(invalid([FieldProblem(field=field, message=words)]))
 
 
 def invalid(errors: list[FieldProblem], status: int = 422) -> Problem:
@@ -79,11 +115,6 @@ def invalid(errors: list[FieldProblem], status: int = 422) -> Problem:
         detail=f"Fix these fields and send it again: {fields}.",
         errors=errors,
     )
-
-
-def from_validation_error(exc: ValidationError) -> Problem:
-    """Return the problem for a request that failed schema validation."""
-    return invalid(field_problems(exc.errors(include_url=False, include_input=False)))
 
 
 def from_input_error(exc: InputError) -> Problem:

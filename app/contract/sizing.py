@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Final, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator, model_validator
 
 from app.contract.estimate import (
     HEIGHT_LIMITS_M,
@@ -34,13 +34,19 @@ class SweepRequest(_Strict):
     max: float = Field(gt=0.0, description="Last value [kg or m].")
     points: int = Field(default=21, ge=2, le=200, description="Values from min to max, evenly spaced.")
 
-    @model_validator(mode="after")
-    def _ordered(self) -> SweepRequest:
-        lo, hi = SWEEP_LIMITS[self.parameter]
-        if not (lo <= self.min <= self.max <= hi):
-            unit = "kg" if self.parameter == "body_mass_kg" else "m"
-            raise ValueError(f"min and max must rise within {lo:g}-{hi:g} {unit} for {self.parameter}")
-        return self
+    @field_validator("min", "max")
+    @classmethod
+    def _within_limits(cls, value: float, info: ValidationInfo) -> float:
+        parameter = info.data.get("parameter")
+        if parameter is None:  # refused already, so no limits to check against
+            return value
+        lo, hi = SWEEP_LIMITS[parameter]
+        if not lo <= value <= hi:
+            unit = "kg" if parameter == "body_mass_kg" else "m"
+            raise ValueError(f"{info.field_name} of a {parameter} sweep must be from {lo:g} to {hi:g} {unit}")
+        if info.field_name == "max" and value < info.data.get("min", value):
+            raise ValueError("max must not be below min")
+        return value
 
 
 class SweepJoint(_Out):
@@ -68,7 +74,7 @@ class Range(_Strict):
     @model_validator(mode="after")
     def _ordered(self) -> Range:
         if self.max < self.min:
-            raise ValueError("the highest value must not be below the lowest")
+            raise ValueError("max must not be below min")
         return self
 
 
@@ -139,7 +145,7 @@ class PopulationRequest(_Strict):
     def _masses(cls, value: Range) -> Range:
         lo, hi = MASS_LIMITS_KG
         if not (value.min >= lo and value.max <= hi):
-            raise ValueError(f"body masses must lie within {lo:g}-{hi:g} kg")
+            raise ValueError(f"min and max must be from {lo:g} to {hi:g} kg")
         return value
 
     @field_validator("height_m")
@@ -147,7 +153,7 @@ class PopulationRequest(_Strict):
     def _heights(cls, value: Range) -> Range:
         lo, hi = HEIGHT_LIMITS_M
         if not (value.min >= lo and value.max <= hi):
-            raise ValueError(f"heights must lie within {lo:g}-{hi:g} m")
+            raise ValueError(f"min and max must be from {lo:g} to {hi:g} m")
         return value
 
 

@@ -14,7 +14,7 @@ from typing import Final
 import numpy as np
 from pydantic import ValidationError
 
-from app.contract.problems import FieldProblem
+from app.contract.problems import FieldProblem, field_problems
 from app.contract.sizing import (
     CheckOut,
     CoverageOut,
@@ -35,6 +35,7 @@ from app.contract.sizing import (
     SweepRequest,
     SweepResponse,
 )
+from app.contract.words import model_schema
 from app.service.estimate import to_domain
 from estimator.duty import DutyCycle, Motor, check_motor, cycle, smallest_passing
 from estimator.errors import InputError
@@ -233,9 +234,9 @@ def motors_from_csv(text: str) -> tuple[list[MotorIn], list[FieldProblem]]:
         try:
             motors.append(MotorIn.model_validate(values))
         except ValidationError as exc:
-            for err in exc.errors(include_url=False, include_input=False):
-                where = ".".join(str(p) for p in err["loc"]) or "row"
-                problems.append(FieldProblem(field=f"file.line_{line}.{where}", message=str(err["msg"])))
+            errors = exc.errors(include_url=False, include_input=False)
+            where = f"file.line_{line}"
+            problems += field_problems(errors, model_schema(MotorIn), prefix=where, whole="the row")
     if not motors and not problems:
         problems.append(FieldProblem(field="file", message="no motor rows"))
     if len(motors) > MAX_MOTORS:

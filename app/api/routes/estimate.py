@@ -5,13 +5,12 @@ from __future__ import annotations
 from typing import Annotated, Final
 
 from fastapi import APIRouter, Depends, File, Form, HTTPException, Request, Response, UploadFile
-from pydantic import ValidationError
 
 from app.api.coalescer import Coalescer
 from app.api.responses import json_text, problem
 from app.api.uploads import json_part, text_file
 from app.contract.estimate import BatchItem, BatchRequest, BatchResponse, EstimateRequest, EstimateResponse
-from app.contract.problems import Problem, field_problems, from_input_error, invalid
+from app.contract.problems import Problem, ProblemError, from_input_error, validated
 from app.service.estimate import finish, profile_of, recording_from_upload, run_many, run_recorded, to_domain
 from app.service.files import attachment, profile_csv
 from app.settings import Settings, app_settings
@@ -90,10 +89,9 @@ def estimate_batch(body: BatchRequest, settings: Annotated[Settings, Depends(app
     valid: list[tuple[int, EstimateRequest]] = []
     for i, raw in enumerate(body.requests):
         try:
-            valid.append((i, EstimateRequest.model_validate(raw)))
-        except ValidationError as exc:
-            problems = field_problems(exc.errors(include_url=False, include_input=False))
-            items[i] = _refused(invalid(problems))
+            valid.append((i, validated(EstimateRequest, raw, whole="the request")))
+        except ProblemError as exc:
+            items[i] = _refused(exc.problem)
     answers = run_many([req for _, req in valid])
     for (i, _), answer in zip(valid, answers, strict=True):
         items[i] = (
