@@ -6,6 +6,7 @@ import csv
 import io
 import json
 import logging
+import re
 import subprocess
 import sys
 from collections.abc import Iterator
@@ -16,8 +17,16 @@ import pytest
 from fastapi.testclient import TestClient
 from httpx2 import Response
 
-from app.contract.estimate import BatchResponse, EstimateResponse, SegmentsOut, VersionOut
+from app.contract.estimate import (
+    BatchResponse,
+    EstimateResponse,
+    JointOut,
+    ProfileOut,
+    SegmentsOut,
+    VersionOut,
+)
 from app.main import app, create_app
+from app.service.files import profile_csv
 from app.settings import Settings
 
 client = TestClient(app)
@@ -81,9 +90,49 @@ def test_profile_as_csv() -> None:
     ]
     profile = client.post("/api/v1/estimate", json={**DEFAULT, "include_profile": True}).json()["profile"]
     assert len(rows) - 1 == len(profile["time_s"])
-    assert [float(row[7]) for row in rows[1:]] == profile["hip_moment_nm"]
+    assert [float(row[7]) for row in rows[1:]] == [round(v, 6) for v in profile["hip_moment_nm"]]
     assert rows[1][5] == ""  # no ankle moment in phase 1
-    assert float(rows[-1][6]) == profile["knee_moment_nm"][-1]
+    assert float(rows[-1][6]) == round(profile["knee_moment_nm"][-1], 6)
+    assert_plain_numbers(rows[1:])
+
+
+#: A number in a CSV: at most 6 decimals, no trailing zero, no exponent, no "-0".
+PLAIN_NUMBER = re.compile(r"-?(0|[1-9][0-9]*)(\.[0-9]{0,5}[1-9])?")
+
+
+def _is_number(cell: str) -> bool:
+    try:
+        float(cell)
+    except ValueError:
+        return False
+    return True
+
+
+def assert_plain_numbers(rows: list[list[str]]) -> None:
+    """Assert every number among the cells of ``rows`` is written to the stated precision."""
+    numbers = [cell for row in rows for cell in row if _is_number(cell)]
+    assert numbers
+    assert [cell for cell in numbers if not PLAIN_NUMBER.fullmatch(cell) or cell == "-0"] == []
+
+
+def test_csv_numbers_are_written_to_six_decimals() -> None:
+    """Float noise (105.00000000000001, 0.1 + 0.2) never reaches a spreadsheet: a millionth of the unit."""
+    profile = ProfileOut(
+        time_s=[0.1 + 0.2, 105.00000000000001],
+        phase=[1, 2],
+        ankle_dorsiflexion_deg=[1e-7, -1e-9],
+        knee_flexion_deg=[105.00000000000001, 2.0],
+        hip_flexion_deg=[1234.5678949, 1e-5],
+        ankle_moment_nm=[None, 12.3456789],
+        knee_moment_nm=[None, -0.0000004],
+        hip_moment_nm=[1e6, -105.00000000000001],
+        cop_m=[None, 0.0523],
+    )
+    rows = list(csv.reader(io.StringIO(profile_csv(profile))))
+    assert rows[1:] == [
+        ["0.3", "1", "0", "105", "1234.567895", "", "", "1000000", ""],
+        ["105", "2", "0", "2", "0.00001", "12.345679", "0", "-105", "0.0523"],
+    ]
 
 
 def test_accept_negotiation() -> None:
@@ -208,6 +257,55 @@ def test_batch_keeps_order_and_isolates_bad_patients() -> None:
     assert results[4].result.profile is not None
     single = client.post("/api/v1/estimate", json=requests[4]).json()
     assert results[4].result.model_dump(mode="json") == single
+
+
+BATCH = [
+    DEFAULT,
+    {"patient": {"body_mass_kg": 75, "height_m": 7.5, "sex": "male"}},
+    {**DEFAULT, "rating": {"gear_ratio": 50.0}},
+]
+
+
+def test_batch_as_csv_of_the_peaks() -> None:
+    r = client.post("/api/v1/estimate/batch", json={"requests": BATCH}, headers={"Accept": "text/csv"})
+    assert r.status_code == 200
+    assert r.headers["content-type"].startswith("text/csv")
+    assert r.headers["content-disposition"] == 'attachment; filename="sts-torque-peaks.csv"'
+    table = list(csv.reader(io.StringIO(r.text)))
+    assert_plain_numbers(table[1:])
+    header, rows = table[0], [dict(zip(table[0], row, strict=True)) for row in table[1:]]
+    joint_columns = [f"{j}_{name}" for j in ("ankle", "knee", "hip") for name in JointOut.model_fields]
+    assert header == ["request", "ok", *joint_columns, "problem"]
+    assert [(row["request"], row["ok"]) for row in rows] == [("0", "true"), ("1", "false"), ("2", "true")]
+    answers = client.post("/api/v1/estimate/batch", json={"requests": BATCH}).json()["results"]
+    for row, answer in zip(rows, answers, strict=True):
+        if not answer["ok"]:
+            assert [row[c] for c in joint_columns] == [""] * len(joint_columns)
+            continue
+        assert row["problem"] == ""
+        for joint, values in answer["result"]["joints"].items():
+            for name, value in values.items():
+                cell = row[f"{joint}_{name}"]
+                if value is None or isinstance(value, str):
+                    assert cell == (value or "")
+                else:
+                    assert float(cell) == round(value, 6)
+    assert rows[1]["problem"] == "patient.height_m: height_m must be from 0.8 to 2.5 m"
+    assert rows[0]["knee_motor_peak_torque_nm"] == ""  # no gear asked for
+    assert float(rows[2]["knee_motor_peak_torque_nm"]) > 0
+
+
+def test_batch_accept_negotiation() -> None:
+    body = {"requests": BATCH[:1]}
+    for accept in ("*/*", "application/json", "application/*, text/csv;q=0.5"):
+        r = client.post("/api/v1/estimate/batch", json=body, headers={"Accept": accept})
+        assert r.headers["content-type"] == "application/json", accept
+    both = client.post(
+        "/api/v1/estimate/batch", json=body, headers={"Accept": "application/json;q=0.5, text/csv"}
+    )
+    assert both.headers["content-type"].startswith("text/csv")
+    refused = _problem(client.post("/api/v1/estimate/batch", json=body, headers={"Accept": "image/png"}), 406)
+    assert "text/csv" in refused["detail"]
 
 
 def test_batch_limits() -> None:

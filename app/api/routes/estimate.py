@@ -12,7 +12,7 @@ from app.api.uploads import json_part, text_file
 from app.contract.estimate import BatchItem, BatchRequest, BatchResponse, EstimateRequest, EstimateResponse
 from app.contract.problems import Problem, ProblemError, from_input_error, validated
 from app.service.estimate import finish, profile_of, recording_from_upload, run_many, run_recorded, to_domain
-from app.service.files import attachment, profile_csv
+from app.service.files import attachment, peaks_csv, profile_csv
 from app.settings import Settings, app_settings
 from estimator.errors import InputError
 from estimator.recorded import DEFAULT_CUTOFF_HZ
@@ -42,13 +42,22 @@ def _preferred(accept: str) -> str | None:
     return best
 
 
+def _answer_type(request: Request) -> str:
+    """Return the media type to answer ``request`` in; 406 when its Accept allows neither."""
+    kind = _preferred(request.headers.get("accept", ""))
+    if kind is None:
+        raise HTTPException(status_code=406, detail="This route answers application/json or text/csv.")
+    return kind
+
+
 @router.post(
     "/estimate",
     response_model=EstimateResponse,
     summary="One patient's joint torques and motor ratings",
     responses={
         200: {
-            "description": "The estimate (JSON), or with `Accept: text/csv` the sampled rise as CSV.",
+            "description": "The estimate (JSON), or with `Accept: text/csv` the sampled rise as CSV, "
+            "numbers to 6 decimals.",
             "content": {"text/csv": {"schema": {"type": "string"}}},
         },
         406: problem("Accept allows neither application/json nor text/csv."),
@@ -57,9 +66,7 @@ def _preferred(accept: str) -> str | None:
 )
 async def estimate(body: EstimateRequest, request: Request) -> EstimateResponse | Response:
     """Return the EstimateResponse of the contract, or the profile CSV when asked for."""
-    kind = _preferred(request.headers.get("accept", ""))
-    if kind is None:
-        raise HTTPException(status_code=406, detail="This route answers application/json or text/csv.")
+    kind = _answer_type(request)
     coalescer: Coalescer = request.app.state.coalescer
     result = await coalescer.estimate(to_domain(body))
     if kind == "text/csv":
@@ -76,10 +83,21 @@ async def estimate(body: EstimateRequest, request: Request) -> EstimateResponse 
     "/estimate/batch",
     response_model=BatchResponse,
     summary="Many patients in one call, vectorised",
-    responses={501: problem("An item asks for cross_check on a server without Pinocchio.")},
+    responses={
+        200: {
+            "description": "One item per request (JSON), or with `Accept: text/csv` one row per request: "
+            "each joint's needs and ratings, numbers to 6 decimals, and a refused request's problem.",
+            "content": {"text/csv": {"schema": {"type": "string"}}},
+        },
+        406: problem("Accept allows neither application/json nor text/csv."),
+        501: problem("An item asks for cross_check on a server without Pinocchio."),
+    },
 )
-def estimate_batch(body: BatchRequest, settings: Annotated[Settings, Depends(app_settings)]) -> BatchResponse:
-    """Return one item per request, in order; a bad patient does not sink the others."""
+def estimate_batch(
+    body: BatchRequest, request: Request, settings: Annotated[Settings, Depends(app_settings)]
+) -> BatchResponse | Response:
+    """Return one item per request in order, or their peaks as CSV; a bad patient sinks no other."""
+    kind = _answer_type(request)
     if len(body.requests) > settings.max_batch:
         raise HTTPException(
             status_code=413,
@@ -99,7 +117,10 @@ def estimate_batch(body: BatchRequest, settings: Annotated[Settings, Depends(app
             if isinstance(answer, InputError)
             else BatchItem(ok=True, result=answer, problem=None)
         )
-    return BatchResponse(results=[items[i] for i in range(len(body.requests))])
+    batch = BatchResponse(results=[items[i] for i in range(len(body.requests))])
+    if kind == "text/csv":
+        return Response(peaks_csv(batch), media_type="text/csv", headers=attachment("sts-torque-peaks.csv"))
+    return batch
 
 
 def _refused(refusal: Problem) -> BatchItem:
