@@ -43,15 +43,25 @@ PLACEHOLDER_PATIENT: Final = {"body_mass_kg": 75.0, "height_m": 1.75, "sex": "ma
 
 
 def _solve(form: forms.Form) -> tuple[EstimateRequest | None, PageResult | None]:
-    """Return the request and its result, or (request or None, None) with form errors set."""
-    request = forms.to_request(form)
-    if request is None:
-        return None, None
-    try:
-        return request, page(request)
-    except InputError as exc:
-        form.errors[forms.field_for(exc.field, form.values)] = exc.message
-        return request, None
+    """Return the request and its result, or (request or None, None) with form errors set.
+
+    Every refused value is reported at once. The estimator stops at the first impossible
+    value it meets, so each one it refuses is set aside (its default stands in) and the
+    rest is checked again, until the rest is accepted or nothing new is refused.
+    """
+    request = forms.accepted_request(form)
+    while request is not None:
+        try:
+            result = page(request)
+        except InputError as exc:
+            name = forms.field_for(exc.field, form.values)
+            if name in form.errors:
+                break
+            form.refuse(name, exc.message)
+            request = forms.accepted_request(form)
+        else:
+            return (request, None) if form.errors else (request, result)
+    return request, None
 
 
 #: Each advanced segment field's name and where its value is in the contract's segments.
@@ -108,11 +118,23 @@ def _what_if(
     return rows
 
 
-def result_context(estimate_request: EstimateRequest, result: PageResult) -> dict[str, Any]:
-    """Return what the results part of a page (``_results.html``) shows."""
+def result_context(
+    estimate_request: EstimateRequest, result: PageResult, form: forms.Form | None = None
+) -> dict[str, Any]:
+    """Return what the results part of a page (``_results.html``) shows.
+
+    With the calculator's ``form``, the report also gives the values as typed, in their
+    units, and every value typed under Advanced beside the table value it replaced.
+    """
     rating = estimate_request.rating
     balance = result.response.balance
+    entered, conversions = [], {}
+    if form is not None:
+        entered = forms.entered_advanced(form.values, _table_values(estimate_request.patient))
+        conversions = forms.conversions(form.values)
     return {
+        "entered": entered,
+        "conversions": conversions,
         "result": result.response,
         "request_model": estimate_request,
         "governing": result.governing,
@@ -152,10 +174,11 @@ async def index(request: Request) -> Response:
         "law_heights": HEIGHT_RANGE_M,
         "law_durations": DURATION_RANGE_S,
         "query": request.url.query,
+        "conversions": forms.conversions(form.values) if form.submitted else {},
         "result": None,
     }
     if result is not None and estimate_request is not None:
-        context.update(result_context(estimate_request, result))
+        context.update(result_context(estimate_request, result, form))
     status = 422 if form.errors else 200
     response: Response = TEMPLATES.TemplateResponse(request, "index.html", context, status_code=status)
     if form.submitted:
