@@ -92,6 +92,7 @@ def _patient(**changes: Any) -> dict[str, Any]:
 SWEEP = {"request": DEFAULT, "parameter": "body_mass_kg", "min": 50, "max": 100}
 POPULATION = {"body_mass_kg": {"min": 50, "max": 100}, "height_m": {"min": 1.5, "max": 1.9}}
 MOTOR_CHECK = {"request": DEFAULT, "duty_cycle": DUTY, "motors": [MOTOR]}
+SIMULATE = {"request": DEFAULT}
 
 #: (path, JSON body, the field refused, words its message must hold: the field's name first).
 JSON_CASES = [
@@ -341,6 +342,40 @@ JSON_CASES = [
         _with(MOTOR_CHECK, motors=[{**MOTOR, "peak_torque_nm": 0}]),
         "motors.0.peak_torque_nm",
         ["peak_torque_nm", "from 0.0001 to 5000 N·m"],
+    ),
+]
+
+
+JSON_CASES += [
+    (
+        "/api/v1/simulate",
+        _with(SIMULATE, sample_rate_hz=50),
+        "sample_rate_hz",
+        ["sample_rate_hz", "from 100 to 10000 Hz"],
+    ),
+    (
+        "/api/v1/simulate",
+        _with(SIMULATE, controller={"kind": "pid"}),
+        "controller.kind",
+        ["kind", "computed_torque", "pd"],
+    ),
+    (
+        "/api/v1/simulate",
+        _with(SIMULATE, controller={"bandwidth_hz": 0}),
+        "controller.bandwidth_hz",
+        ["bandwidth_hz", "above 0 and at most 100 Hz"],
+    ),
+    (
+        "/api/v1/simulate",
+        _with(SIMULATE, motors={"knee": {**MOTOR, "gear_ratio": 0}}),
+        "motors.knee.gear_ratio",
+        ["gear_ratio", "from 1 to 10000"],
+    ),
+    (
+        "/api/v1/simulate",
+        {"request": _patient(body_mass_kg=5)},
+        "request.patient.body_mass_kg",
+        ["body_mass_kg", "from 10 to 350 kg"],
     ),
 ]
 
