@@ -185,3 +185,52 @@ def test_every_sizing_page_names_the_field_a_non_number_was_typed_in() -> None:
         assert len(lines) >= 2, lines
         assert len(set(lines)) == len(lines), lines
         assert all(re.match(r"^Enter the [a-z' -]+ as a number\.$", line) for line in lines), lines
+
+
+POPULATION = "/population?mass_min=40&mass_max=140&height_min=150&height_max=200&sex=male&pace=typical"
+SIMULATE_MOTORS = "&".join(
+    f"{j}_{k}={v}"
+    for j in ("ankle", "knee", "hip")
+    for k, v in (("cont", 0.5), ("peak", 1), ("speed", 1000), ("ratio", 100))
+)
+
+
+def _summary(page: object) -> list[str]:
+    return [" ".join(li.get_text().split()) for li in _soup(page.text).select(".error-summary li")]  # type: ignore[attr-defined]
+
+
+def test_sizing_pages_refuse_in_the_products_words_and_the_pages_units() -> None:
+    # Each refused value is named as the page labels it, with its range in the unit typed
+    # (cm, per cent), never in the library's words.
+    cases = {
+        "/population?mass_min=40&mass_max=140&height_min=50&height_max=200&sex=male&pace=typical&assist=0": [
+            "Enter heights from 80 to 250 cm, the shortest first.",
+            "Enter the assist level above 0 and at most 100 %.",
+        ],
+        "/population?mass_min=140&mass_max=40&height_min=150&height_max=200&sex=male&pace=typical&sf=0.5": [
+            "Enter body masses from 10 to 350 kg, the lightest first.",
+            "Enter the safety factor from 1 to 10.",
+        ],
+        f"{POPULATION}&cap_knee=-3": ["Enter the knee's rated peak torque above 0 and at most 10000 N·m."],
+        f"/simulate?{QUERY}&run=1&{SIMULATE_MOTORS}&knee_peak=0.1&hip_eff=3&rate=50": [
+            "Enter a peak torque no smaller than the continuous torque.",
+            "Enter the hip motor's gear efficiency from 5 to 100 %.",
+            "Enter the sample rate from 100 to 10000 Hz.",
+        ],
+    }
+    for url, expected in cases.items():
+        page = client.get(url)
+        assert page.status_code == 422, url
+        assert _summary(page) == expected, url
+    motors = {
+        "m_peak": ("0", "Enter the motor's peak torque from 0.0001 to 5000 N·m."),
+        "m_eff": ("3", "Enter the motor's gear efficiency from 5 to 100 %."),
+        "m_cont": ("3", "Enter a continuous torque no larger than the peak torque."),
+    }
+    for field, (typed, message) in motors.items():
+        page = client.post(f"/motors?{QUERY}", data={**MOTOR_FORM, field: typed})
+        assert page.status_code == 422, field
+        assert _summary(page) == [message], field
+    header = "name,continuous_torque_nm,peak_torque_nm,max_speed_rpm,gear_ratio,gear_efficiency\n"
+    _, problems = motors_from_csv(header + "EC45,0.3,2.5,6000,100,3\n")
+    assert [p.message for p in problems] == ["gear_efficiency must be from 5 to 100 % (or the fraction)"]

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Final, Literal
+from typing import Annotated, Final, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator, model_validator
 
@@ -134,7 +134,7 @@ class PopulationRequest(_Strict):
         description="Several paces, e.g. the slowest and fastest rise.",
     )
     rating: RatingIn = Field(default_factory=RatingIn, description="Device settings.")
-    coverage: dict[Joint, float] | None = Field(
+    coverage: dict[Joint, Annotated[float, Field(gt=0.0, le=10000.0)]] | None = Field(
         default=None,
         description="Rated peak torque per actuator a motor can give [N*m]: which patients it covers.",
     )

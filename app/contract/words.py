@@ -98,11 +98,22 @@ def unit_of(name: str) -> str:
     return next((unit for ending, unit in UNITS if name.endswith(ending)), "")
 
 
-def allowed_range(schema: Mapping[str, Any], node: Mapping[str, Any], name: str) -> str:
-    """Return the range a number field takes, in words and its unit ("from 10 to 350 kg"), or ""."""
-    low, high = _keyword(schema, node, "minimum"), _keyword(schema, node, "maximum")
-    above, below = _keyword(schema, node, "exclusiveMinimum"), _keyword(schema, node, "exclusiveMaximum")
-    unit = unit_of(name)
+def allowed_range(
+    schema: Mapping[str, Any], node: Mapping[str, Any], name: str, scale: float = 1.0, unit: str | None = None
+) -> str:
+    """Return the range a number field takes, in words and its unit ("from 10 to 350 kg"), or "".
+
+    A page that shows the field in another unit passes it, and ``scale``, the contract unit
+    per page unit (0.01 for per cent of a fraction, or cm of m).
+    """
+
+    def shown(bound: Any) -> Any:
+        return None if bound is None else bound / scale
+
+    low, high = shown(_keyword(schema, node, "minimum")), shown(_keyword(schema, node, "maximum"))
+    above = shown(_keyword(schema, node, "exclusiveMinimum"))
+    below = shown(_keyword(schema, node, "exclusiveMaximum"))
+    unit = unit_of(name) if unit is None else unit
     suffix = f" {unit}" if unit else ""
     lower = f"above {plain_number(above)}" if above is not None else None
     lower = lower or (f"at least {plain_number(low)}" if low is not None else None)
@@ -131,6 +142,24 @@ def _leaf(loc: Sequence[int | str], fallback: str) -> str:
 
 def _is_fraction(name: str, schema: Mapping[str, Any], node: Mapping[str, Any]) -> bool:
     return name.endswith(FRACTION_ENDINGS) and _keyword(schema, node, "maximum") == 1
+
+
+def page_message(
+    err: Mapping[str, Any], schema: Mapping[str, Any], noun: str, scale: float = 1.0, unit: str | None = None
+) -> str:
+    """Return what a page says beside a field the contract refused: "Enter the peak torque from ...".
+
+    The field is named by ``noun`` as the page labels it, and its range is given in the
+    page's unit (``scale`` and ``unit`` as for :func:`allowed_range`); other errors keep the
+    product's words of :func:`message`.
+    """
+    kind = str(err.get("type", ""))
+    loc: Sequence[int | str] = tuple(err.get("loc", ()))
+    if kind in BOUNDS or kind in NUMBERS:
+        span = allowed_range(schema, field_schema(schema, loc), _leaf(loc, ""), scale, unit)
+        return f"Enter {noun} {span}." if span else f"Enter {noun} as a number."
+    text = message(err, schema)
+    return text[:1].upper() + text[1:] + "."
 
 
 def message(err: Mapping[str, Any], schema: Mapping[str, Any], fallback: str = "the body") -> str:

@@ -35,7 +35,7 @@ from app.contract.sizing import (
     SweepRequest,
     SweepResponse,
 )
-from app.contract.words import model_schema
+from app.contract.words import allowed_range, model_schema
 from app.service.estimate import to_domain
 from estimator.duty import DutyCycle, Motor, check_motor, cycle, smallest_passing
 from estimator.errors import InputError
@@ -263,7 +263,14 @@ def motors_from_csv(text: str) -> tuple[list[MotorIn], list[FieldProblem]]:
         except ValidationError as exc:
             errors = exc.errors(include_url=False, include_input=False)
             where = f"file.line_{line}"
-            problems += field_problems(errors, model_schema(MotorIn), prefix=where, whole="the row")
+            for problem in field_problems(errors, model_schema(MotorIn), prefix=where, whole="the row"):
+                if problem.field.endswith(".gear_efficiency"):  # the CSV takes per cent: say it so
+                    node = model_schema(MotorIn)["properties"]["gear_efficiency"]
+                    span = allowed_range(model_schema(MotorIn), node, "gear_efficiency", 0.01, "%")
+                    problem = FieldProblem(
+                        field=problem.field, message=f"gear_efficiency must be {span} (or the fraction)"
+                    )
+                problems.append(problem)
     if not motors and not problems:
         problems.append(FieldProblem(field="file", message="no motor rows"))
     if len(motors) > MAX_MOTORS:

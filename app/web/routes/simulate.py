@@ -18,6 +18,7 @@ from fastapi.responses import HTMLResponse
 from pydantic import ValidationError
 
 from app.contract.simulate import MotorsIn, SimulateRequest
+from app.contract.words import model_schema, page_message
 from app.service.simulate import rated_motors, run_simulation
 from app.service.sizing import gear_efficiency
 from app.web import charts, forms
@@ -81,19 +82,26 @@ def _request(values: dict[str, str], estimate_request: Any, errors: dict[str, st
         **({"sample_rate_hz": control["rate"]} if control["rate"] is not None else {}),
         "include_profile": True,
     }
-    names = {key: suffix for suffix, key, _, _ in MOTOR_FIELDS}
+    fields = {key: (suffix, label, unit) for suffix, key, label, unit in MOTOR_FIELDS}
     where = {"bandwidth_hz": "bandwidth", "damping_ratio": "damping", "sample_rate_hz": "rate"}
+    nouns = {"bandwidth": "the bandwidth", "damping": "the damping ratio", "rate": "the sample rate"}
     try:
         return SimulateRequest.model_validate(body)
     except ValidationError as exc:
+        schema = model_schema(SimulateRequest)
         for err in exc.errors(include_url=False, include_input=False):
             loc = [str(p) for p in err["loc"]]
-            message = str(err["msg"]).removeprefix("Value error, ")
-            if loc[:1] == ["motors"] and len(loc) >= 2:
-                suffix = names.get(loc[2], "peak") if len(loc) > 2 else "peak"
-                errors.setdefault(f"{loc[1]}_{suffix}", message + ".")
+            if loc[:1] == ["motors"] and len(loc) == 2:  # the one check of the whole motor
+                message = "Enter a peak torque no smaller than the continuous torque."
+                errors.setdefault(f"{loc[1]}_peak", message)
+            elif loc[:1] == ["motors"] and len(loc) > 2:
+                suffix, label, unit = fields.get(loc[2], fields["peak_torque_nm"])
+                noun = f"the {loc[1]} motor's {label.lower().removesuffix(' (optional)')}"
+                scale = 0.01 if suffix == "eff" else 1.0  # the page takes per cent
+                errors.setdefault(f"{loc[1]}_{suffix}", page_message(err, schema, noun, scale, unit))
             else:
-                errors.setdefault(where.get(loc[-1], "rate"), message + ".")
+                name = where.get(loc[-1], "rate")
+                errors.setdefault(name, page_message(err, schema, nouns[name]))
         return None
 
 

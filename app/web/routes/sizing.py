@@ -22,6 +22,7 @@ from app.contract.sizing import (
     PopulationRequest,
     SweepRequest,
 )
+from app.contract.words import model_schema, page_message
 from app.service.sizing import (
     MOTOR_CSV_FORMAT,
     gear_efficiency,
@@ -60,6 +61,13 @@ POPULATION_NOUNS: Final = {
     "assist": "the assist level",
     "sf": "the safety factor",
     **{f"cap_{j}": f"the {j}'s rated peak torque" for j in ("ankle", "knee", "hip")},
+}
+#: Population fields shown in another unit than the contract's: (contract unit per page unit, unit).
+POPULATION_UNITS: Final = {
+    "height_min": (0.01, "cm"),
+    "height_max": (0.01, "cm"),
+    "assist": (0.01, "%"),
+    **{f"cap_{j}": (1.0, "N·m") for j in ("ankle", "knee", "hip")},
 }
 #: Each motor criterion in words, for the verdicts ("fails: power 21 % short").
 CHECK_WORDS: Final = {
@@ -162,13 +170,32 @@ def _population_request(values: dict[str, Any], errors: dict[str, str]) -> Popul
     try:
         return PopulationRequest.model_validate(body)
     except ValidationError as exc:
-        where = {"body_mass_kg": "mass_min", "height_m": "height_min", "rating": "sf", "coverage": "cap_knee"}
+        schema = model_schema(PopulationRequest)
         for err in exc.errors(include_url=False, include_input=False):
-            name = where.get(str(err["loc"][0]), "mass_min") if err["loc"] else "mass_min"
-            if err["loc"][:2] == ("rating", "assist_fraction"):
-                name = "assist"
-            errors.setdefault(name, str(err["msg"]).removeprefix("Value error, ").capitalize() + ".")
+            name = _population_field(tuple(str(p) for p in err["loc"]))
+            if name.startswith("height") and err["type"] == "value_error":  # the range's own check, in m
+                low, high = (f"{100 * x:g}" for x in HEIGHT_LIMITS_M)
+                message = f"Enter heights from {low} to {high} cm, the shortest first."
+            elif name.startswith("mass") and err["type"] == "value_error":
+                low, high = (f"{x:g}" for x in MASS_LIMITS_KG)
+                message = f"Enter body masses from {low} to {high} kg, the lightest first."
+            else:
+                scale, unit = POPULATION_UNITS.get(name, (1.0, None))
+                message = page_message(err, schema, POPULATION_NOUNS[name], scale, unit)
+            errors.setdefault(name, message)
         return None
+
+
+def _population_field(loc: tuple[str, ...]) -> str:
+    """Return the population form's field for a contract location (``("height_m", "max")``)."""
+    if loc[:1] in (("body_mass_kg",), ("height_m",)):
+        kind = "mass" if loc[0] == "body_mass_kg" else "height"
+        return f"{kind}_{'max' if loc[1:2] == ('max',) else 'min'}"
+    if loc[:2] == ("rating", "assist_fraction"):
+        return "assist"
+    if loc[:1] == ("coverage",) and len(loc) > 1 and loc[1] in ("ankle", "knee", "hip"):
+        return f"cap_{loc[1]}"
+    return "sf" if loc[:1] == ("rating",) else "mass_min"
 
 
 @router.get("/population", response_class=HTMLResponse)
@@ -230,10 +257,15 @@ def _motor_form(values: dict[str, str], errors: dict[str, str]) -> MotorIn | Non
     try:
         return MotorIn.model_validate(body)
     except ValidationError as exc:
-        names = {key: field for field, key, _, _ in MOTOR_FIELDS}
+        fields = {key: (field, label, unit) for field, key, label, unit in MOTOR_FIELDS}
         for err in exc.errors(include_url=False, include_input=False):
-            name = names.get(str(err["loc"][0]), "m_cont") if err["loc"] else "m_cont"
-            errors.setdefault(name, str(err["msg"]).removeprefix("Value error, ") + ".")
+            if not err["loc"]:  # the one check of the whole motor
+                errors.setdefault("m_cont", "Enter a continuous torque no larger than the peak torque.")
+                continue
+            field, label, unit = fields.get(str(err["loc"][0]), fields["continuous_torque_nm"])
+            scale = 0.01 if field == "m_eff" else 1.0  # the page takes per cent
+            message = page_message(err, model_schema(MotorIn), "the motor's " + label.lower(), scale, unit)
+            errors.setdefault(field, message)
         return None
 
 
