@@ -19,6 +19,7 @@ does (``lowpass_cutoff_frequency_for_coordinates``; a negative cut-off turns fil
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 from typing import Final
 
@@ -30,9 +31,10 @@ from scipy.signal import butter, filtfilt
 from estimator import cautions
 from estimator.balance import centre_of_pressure, check
 from estimator.cohort import CohortSummary
-from estimator.dynamics import FloatArray, floor_force, joint_moments
+from estimator.dynamics import FloatArray, floor_force, joint_moments, joint_positions
 from estimator.errors import InputError
 from estimator.estimate import ClosedForm, Estimate, law_for
+from estimator.forces import FloorWrench, bottom_up, check_against
 from estimator.inputs import EstimateInput, proportions, resolve_body
 from estimator.joints import JOINTS, LOADED
 from estimator.peaks import grid_peaks
@@ -128,6 +130,39 @@ def detect_seat_off(motion: SmoothMotion) -> float:
 
 
 @dataclass(frozen=True)
+class PlateFigures:
+    """What the force plates changed: kinematics-only peaks beside, and the residual.
+
+    Attributes
+    ----------
+    top_down_peak_nm : ndarray (3,)
+        Phase-2 peaks of the kinematics-only moments, ankle, knee, hip. [N*m]
+    residual_force_peak_n, residual_force_rms_n : float
+        Largest and RMS magnitude of measured minus implied floor force over phase 2. [N]
+    residual_moment_peak_nm : float
+        Largest |measured minus implied floor moment about the ankle|. [N*m]
+    """
+
+    top_down_peak_nm: FloatArray
+    residual_force_peak_n: float
+    residual_force_rms_n: float
+    residual_moment_peak_nm: float
+
+
+def smooth_wrench(wrench: FloorWrench, motion: SmoothMotion) -> BSpline:
+    """Return force (x, z) and ankle moment, resampled and filtered as the angles, as a spline."""
+    n = max(round((motion.end_s - motion.start_s) * RATE_HZ) + 1, MIN_SAMPLES)
+    grid = np.linspace(motion.start_s, motion.end_s, n)
+    raw = np.column_stack([wrench.force_n, wrench.ankle_moment_nm])
+    uniform = np.column_stack([np.interp(grid, wrench.time_s, raw[:, c]) for c in range(3)])
+    if motion.cutoff_hz is not None:
+        fs = (n - 1) / (motion.end_s - motion.start_s)
+        b, a = butter(FILTER_ORDER, min(motion.cutoff_hz / TWO_PASS_CORRECTION / (fs / 2.0), 0.99))
+        uniform = filtfilt(b, a, uniform, axis=0)
+    return make_interp_spline(grid, uniform, k=3)
+
+
+@dataclass(frozen=True)
 class RecordedRise:
     """The recorded rise on the analysis grid of each phase, at the patient's size."""
 
@@ -137,18 +172,47 @@ class RecordedRise:
     seat_off_detected: bool
     motion: SmoothMotion
     cop_m: FloatArray
+    chair: bool = True
+    plates: PlateFigures | None = None
 
 
-def analyse(scenario_body: Scenario, motion: SmoothMotion, seat_off_s: float, detected: bool) -> RecordedRise:
-    """Return phases and per-joint figures of ``motion`` for the body of ``scenario_body``."""
+def analyse(
+    scenario_body: Scenario,
+    motion: SmoothMotion,
+    seat_off_s: float,
+    detected: bool,
+    chair: bool = True,
+    wrench: BSpline | None = None,
+) -> RecordedRise:
+    """Return phases and per-joint figures of ``motion`` for the body of ``scenario_body``.
+
+    Without a ``chair`` phase 1 lasts no time and every phase-1 figure is zero. With a
+    measured floor ``wrench`` (:func:`smooth_wrench`), phase 2's moments are bottom-up
+    (:func:`estimator.forces.bottom_up`); phase 1's stay top-down, the seat's share unmeasured.
+    """
     chain, g = scenario_body.chain, scenario_body.gravity
     bounds = ((motion.start_s, seat_off_s), (seat_off_s, motion.end_s))
     s = np.linspace(0.0, 1.0, GRID_POINTS)
     phases, peaks, peak_s, powers, squares, speeds = [], [], [], [], [], []
+    plates: PlateFigures | None = None
     for number, (a, b) in enumerate(bounds, start=1):
         t = a + s * (b - a)
         m = motion.at(t)
         moment = joint_moments(chain, m.q, m.qd, m.qdd, g)
+        if number == 2 and wrench is not None:
+            measured = wrench(t)
+            implied = floor_force(chain, m.q, m.qd, m.qdd, g)
+            top_down = moment
+            moment, d_force, d_moment = bottom_up(
+                moment, implied, joint_positions(chain, m.q)[:, :3, :], measured[:, :2], measured[:, 2]
+            )
+            magnitude = np.hypot(d_force[:, 0], d_force[:, 1])
+            plates = PlateFigures(
+                top_down_peak_nm=np.abs(grid_peaks(s, top_down)[1]),
+                residual_force_peak_n=float(np.max(magnitude)),
+                residual_force_rms_n=float(np.sqrt(np.mean(magnitude**2))),
+                residual_moment_peak_nm=float(np.max(np.abs(d_moment))),
+            )
         phase = Phase(
             number,
             t,
@@ -160,6 +224,8 @@ def analyse(scenario_body: Scenario, motion: SmoothMotion, seat_off_s: float, de
         phases.append(phase)
 
         ps, pk, _ = grid_peaks(s, moment)
+        if b == a:  # no phase 1: nothing was held on a seat
+            ps, pk = np.zeros_like(ps), np.zeros_like(pk)
         _, pw, _ = grid_peaks(s, phase.power)
         _, sp, _ = grid_peaks(s, m.qd)
         peaks.append(pk)
@@ -184,7 +250,7 @@ def analyse(scenario_body: Scenario, motion: SmoothMotion, seat_off_s: float, de
         cop_max_m=np.array([np.max(cop[pushing]) if pushing.any() else np.nan]),
         floor_pulls=np.array([not pushing.all()]),
     )
-    return RecordedRise((phases[0], phases[1]), summary, seat_off_s, detected, motion, cop)
+    return RecordedRise((phases[0], phases[1]), summary, seat_off_s, detected, motion, cop, chair, plates)
 
 
 def postures(motion: SmoothMotion, seat_off_s: float) -> tuple[Posture, Posture, Posture]:
@@ -221,12 +287,16 @@ def estimate_recorded(
     recording: Recording,
     seat_off_time_s: float | None = None,
     cutoff_hz: float = DEFAULT_CUTOFF_HZ,
+    chair: bool = True,
+    forces: FloorWrench | None = None,
 ) -> RecordedEstimate:
     """Return the estimate of ``request``'s patient and device over ``recording``.
 
-    The request's motion fields are not used: the recording is the motion. The closed-form
-    law is the table patient's under the request's motion rules, with the recorded phase
-    durations, so its error says how far the recorded rise is from the modelled one.
+    The request's motion fields are not used: the recording is the motion. Without a
+    ``chair`` (a squat, or a recording that starts standing) there is no seat-off and no
+    phase 1: the whole recording is phase 2, every joint loaded. The closed-form law is
+    computed for the page's record but reported nowhere: it describes a modelled rise, and
+    a recorded one can lie any distance from it.
 
     Raises
     ------
@@ -238,15 +308,21 @@ def estimate_recorded(
     mass, height = request.body_mass_kg, request.height_m
     unit = proportions(request, body)
     motion = smooth(recording, cutoff_hz)
-    detected = seat_off_time_s is None
-    seat_off = detect_seat_off(motion) if seat_off_time_s is None else float(seat_off_time_s)
+    detected = seat_off_time_s is None and chair
+    if not chair:
+        seat_off = motion.start_s
+    elif seat_off_time_s is None:
+        seat_off = detect_seat_off(motion)
+    else:
+        seat_off = float(seat_off_time_s)
     margin = 0.05
-    if not motion.start_s + margin <= seat_off <= motion.end_s - margin:
+    if chair and not motion.start_s + margin <= seat_off <= motion.end_s - margin:
         field = "file" if detected else "seat_off_time_s"
         raise InputError(
             field,
             f"seat-off at {seat_off:.2f} s leaves no trunk lean or no rise inside the recording "
-            f"({motion.start_s:.2f}-{motion.end_s:.2f} s); give seat_off_time_s",
+            f"({motion.start_s:.2f}-{motion.end_s:.2f} s, the file's own time)"
+            + ("; give seat_off_time_s, or say the rise has no chair" if detected else ""),
         )
     seated, at_seat_off, standing = postures(motion, seat_off)
     scenario = Scenario(
@@ -260,15 +336,14 @@ def estimate_recorded(
         phase1_duration_s=seat_off - motion.start_s,
         phase2_duration_s=motion.end_s - seat_off,
     )
-    rise = analyse(scenario, motion, seat_off, detected)
-    durations = np.array([[scenario.phase1_duration_s, scenario.phase2_duration_s]])
+    wrench = None
+    if forces is not None:
+        check_against(forces, motion.start_s, motion.end_s, body.foot.length_m)
+        wrench = smooth_wrench(forces, motion)
+    rise = analyse(scenario, motion, seat_off, detected, chair, wrench)
     times = (scenario.phase1_duration_s, scenario.phase2_duration_s)
     joints = {name: rise.summary.joint(times, 0, j) for j, name in enumerate(JOINTS)}
     law = law_for(request)
-    law_peaks = law.peaks(np.array([mass]), np.array([height]), durations)[0]
-    peaks = rise.summary.peak_nm[0]
-    floor = 1e-12 * mass * scenario.gravity * height
-    error = float(np.max(np.abs(law_peaks - peaks) / np.maximum(peaks, floor)))
     summary = rise.summary
     balance = check(
         body.foot,
@@ -288,15 +363,24 @@ def estimate_recorded(
     )
     cut = "no filter" if motion.cutoff_hz is None else f"a {motion.cutoff_hz:g} Hz zero-lag low-pass filter"
     how = "detected at the onset of knee extension" if detected else "as given"
-    warnings.insert(0, f"Recorded motion ({cut}); seat-off at {seat_off - motion.start_s:.2f} s, {how}.")
+    if forces is None:
+        warnings.insert(
+            0,
+            "No force plates: the ankle's moment carries the whole body's momentum through "
+            "differentiated angles and is unreliable; upload the plates (forces) for a lab-grade ankle.",
+        )
+    if chair:
+        warnings.insert(0, f"Recorded motion ({cut}); seat-off at {seat_off:.2f} s (the file's time), {how}.")
+    else:
+        warnings.insert(0, f"Recorded motion ({cut}); no chair: the whole recording is the rise.")
     return RecordedEstimate(
         request=request,
         scenario=scenario,
         joints=joints,
         ratings={j: rate(joints[j], request.rating) for j in JOINTS},
-        closed_form=ClosedForm(
-            law=law, peak_nm={n: float(law_peaks[j]) for j, n in enumerate(JOINTS)}, max_relative_error=error
-        ),
+        # The law describes a modelled rise; a recording can lie any distance from it (over
+        # 1000 % off for a squat), so it is kept for its equations alone and valued nowhere.
+        closed_form=ClosedForm(law=law, peak_nm=dict.fromkeys(JOINTS, math.nan), max_relative_error=math.nan),
         balance=balance,
         sensitivity=fixed_motion_sensitivity(unit, mass, height, rise.phases, rise.summary),
         warnings=warnings,

@@ -20,6 +20,7 @@ from numpy.typing import NDArray
 from estimator.dynamics import FloatArray
 from estimator.errors import InputError
 from estimator.spreadsheet import delimiter_of, number, too_many_cells
+from estimator.trunk import TrunkAngles, hat_tilt
 
 MIN_DURATION_S: Final = 0.5
 MIN_SAMPLES: Final = 20
@@ -34,6 +35,11 @@ RANGES_DEG: Final = {
 ANGLE_COLUMNS: Final = tuple(RANGES_DEG)
 TILT_COLUMNS: Final = ("shank_tilt_deg", "thigh_tilt_deg", "hat_tilt_deg")
 MOT_COLUMNS: Final = ("ankle_dorsiflexion", "knee_flexion", "hip_flexion")
+#: OpenSim full-body coordinates (gait2392, Rajagopal 2016 and descendants) that are read.
+#: Per side: hip flexion and knee angle (required), shoulder and elbow flexion (optional).
+OPENSIM_SIDED: Final = ("hip_flexion", "knee_angle")
+OPENSIM_ARMS: Final = ("arm_flex", "elbow_flex")
+SIDES: Final = ("mean", "r", "l")
 
 
 @dataclass(frozen=True)
@@ -135,11 +141,13 @@ def read_csv(text: str) -> Recording:
     return _checked(t, angles, lines)
 
 
-def read_mot(text: str) -> Recording:
-    """Return the recording in an OpenSim motion or storage file with our coordinate names.
+def read_mot(text: str, sex: str | None = None, side: str = "mean") -> Recording:
+    """Return the recording in an OpenSim motion or storage file.
 
     The header runs to ``endheader``; ``inDegrees=no`` means radians. Columns ``time`` and
-    ankle_dorsiflexion, knee_flexion, hip_flexion (any others are ignored).
+    either our coordinates (ankle_dorsiflexion, knee_flexion, hip_flexion) or the OpenSim
+    full-body model's (:func:`from_opensim`, which needs ``sex`` for the trunk's segments
+    and reads right and left averaged, or one ``side``: "r" or "l"). Other columns are ignored.
     """
     lines = text.splitlines()
     try:
@@ -151,11 +159,94 @@ def read_mot(text: str) -> Recording:
     header, rows = _rows(body, end + 2, "\t" if "\t" in body else None)
     if len(header) == 1:  # whitespace-separated
         header, rows = header[0].split(), [(line, cells[0].split()) for line, cells in rows]
-    if "time" not in header or not all(c in header for c in MOT_COLUMNS):
-        raise _fail(end + 2, "the columns need time and " + ", ".join(MOT_COLUMNS))
+    if "time" not in header:
+        raise _fail(end + 2, "the columns need time", "time")
+    if not all(c in header for c in MOT_COLUMNS) and "pelvis_tilt" in header:
+        if sex is None:
+            raise ValueError("an OpenSim full-body motion needs the patient's sex for its trunk")
+        return _opensim(header, rows, end + 2, degrees, sex, side)
+    if not all(c in header for c in MOT_COLUMNS):
+        raise _fail(
+            end + 2,
+            "the columns need time and either " + ", ".join(MOT_COLUMNS) + " or the OpenSim model's "
+            "pelvis_tilt, hip_flexion_r/_l, knee_angle_r/_l, lumbar_extension",
+        )
     header = ["time_s" if h == "time" else h for h in header]
     t, values, numbers = _table(header, rows, MOT_COLUMNS)
     return _checked(t, values if degrees else np.degrees(values), numbers)
+
+
+def _sided(header: list[str], name: str, side: str, line: int, required: bool) -> list[str]:
+    wanted = [f"{name}_r", f"{name}_l"] if side == "mean" else [f"{name}_{side}"]
+    missing = [c for c in wanted if c not in header]
+    if missing and required:
+        raise _fail(line, "the OpenSim motion has no column " + " or ".join(missing), missing[0])
+    return [] if missing else wanted
+
+
+def _opensim(
+    header: list[str], rows: list[tuple[int, list[str]]], line: int, degrees: bool, sex: str, side: str
+) -> Recording:
+    if side not in SIDES:
+        raise InputError("side", f"{side!r} is not a side; valid: {', '.join(SIDES)}")
+    for name in ("pelvis_tilt", "lumbar_extension"):
+        if name not in header:
+            raise _fail(line, f"the OpenSim motion has no column {name}", name)
+    sided = {n: _sided(header, n, side, line, True) for n in OPENSIM_SIDED}
+    arms = {n: _sided(header, n, side, line, False) for n in OPENSIM_ARMS}
+    names = (
+        "pelvis_tilt",
+        "lumbar_extension",
+        *(c for cols in (*sided.values(), *arms.values()) for c in cols),
+    )
+    table = ["time_s" if h == "time" else h for h in header]
+    t, values, numbers = _table(table, rows, names)
+    column = dict(zip(names, values.T, strict=True))
+    _units(column, degrees, line)
+    rad = {k: np.radians(v) if degrees else v for k, v in column.items()}
+
+    def mean(cols: list[str]) -> FloatArray | None:
+        return np.mean([rad[c] for c in cols], axis=0) if cols else None
+
+    knee = np.mean([rad[c] for c in sided["knee_angle"]], axis=0)
+    hip = np.mean([rad[c] for c in sided["hip_flexion"]], axis=0)
+    # gait2392 counts knee flexion negative, Rajagopal 2016 positive: the sign of the
+    # recording's largest knee angle tells which (a rise flexes the knee far more than any
+    # hyperextension).
+    knee = -knee if knee[np.argmax(np.abs(knee))] < 0.0 else knee
+    trunk = TrunkAngles(
+        rad["pelvis_tilt"], rad["lumbar_extension"], mean(arms["arm_flex"]), mean(arms["elbow_flex"])
+    )
+    thigh = -(trunk.pelvis_tilt + hip)
+    shank = thigh + knee
+    angles = from_tilts(shank, thigh, hat_tilt(trunk, sex))
+    return _checked(t, np.degrees(angles), numbers)
+
+
+#: Largest |angle| a column in radians can hold (a turn) [rad], and the smallest range of
+#: hip and knee in a rise [deg]: less, in a file marked in degrees, means radians.
+RADIANS_LIMIT: Final = 2.0 * math.pi
+RISE_RANGE_DEG: Final = 20.0
+
+
+def _units(columns: dict[str, FloatArray], degrees: bool, line: int) -> None:
+    """Refuse columns whose values contradict the header's inDegrees."""
+    for name, v in columns.items():
+        if not degrees and np.max(np.abs(v)) > RADIANS_LIMIT:
+            raise _fail(
+                line,
+                f"holds values up to {np.max(np.abs(v)):.1f}, degrees in a file marked inDegrees=no",
+                name,
+            )
+    if degrees:
+        legs = [n for n in columns if n.startswith(OPENSIM_SIDED)]
+        if legs and all(np.ptp(columns[n]) < RISE_RANGE_DEG for n in legs):
+            raise _fail(
+                line,
+                f"moves less than {RISE_RANGE_DEG:g} over the recording: radians in a file marked "
+                "inDegrees=yes, or no rise",
+                legs[0],
+            )
 
 
 def _checked(t: FloatArray, angles_deg: FloatArray, lines: NDArray[np.int_]) -> Recording:

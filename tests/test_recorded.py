@@ -61,7 +61,6 @@ def test_clean_recording_gives_the_model_back(modelled: Estimate) -> None:
     assert max(_errors(unfiltered, modelled).values()) < 5e-4  # spline of a quintic: exact but for sampling
     filtered = estimate_recorded(JOINT_SPACE, recording, seat_off_time_s=0.7)  # default 4 Hz
     assert max(_errors(filtered, modelled).values()) < 5e-3
-    assert filtered.closed_form.max_relative_error < 1e-2  # the law holds for this motion too
 
 
 def test_clean_recording_of_the_balanced_rise(balanced: Estimate) -> None:

@@ -221,7 +221,9 @@ class JointOut(_Out):
     rms_moment_nm: float = Field(description="RMS over the loaded phases, both legs [N*m].")
     peak_speed_deg_s: float = Field(description="Largest |angular velocity| [deg/s].")
     peak_power_w: float = Field(description="Largest |moment x angular velocity| [W].")
-    closed_form_peak_moment_nm: float = Field(description="The closed-form law's value [N*m].")
+    closed_form_peak_moment_nm: float | None = Field(
+        description="The closed-form law's value; null for a recorded motion [N*m]."
+    )
     rated_peak_torque_nm: float = Field(
         description="peak * leg_share * assist_fraction * safety_factor [N*m]."
     )
@@ -425,8 +427,11 @@ class SimplerModelsOut(_Out):
 class RecordingOut(_Out):
     """How a recorded motion was processed."""
 
-    seat_off_time_s: float = Field(description="Seat-off, from the recording's start [s].")
+    seat_off_time_s: float | None = Field(
+        description="Seat-off on the file's own time axis; null for a rise without a chair [s]."
+    )
     seat_off_detected: bool = Field(description="True when detected (onset of knee extension).")
+    chair: bool = Field(description="False for a rise without a chair: all of it is phase 2.")
     cutoff_hz: float | None = Field(description="Low-pass cut-off; null when unfiltered [Hz].")
     duration_s: float = Field(description="Recorded rise [s].")
 
@@ -436,7 +441,10 @@ class EstimateResponse(_Out):
 
     joints: Joints = Field(description="Per joint: needs and ratings.")
     model: ModelOut = Field(description="Segments, postures and timing the model assumed.")
-    closed_form: ClosedFormOut = Field(description="The closed-form law and its error here.")
+    closed_form: ClosedFormOut | None = Field(
+        description="The closed-form law and its error here; null for a recorded motion, which the "
+        "law does not describe."
+    )
     balance: BalanceOut = Field(description="Centre of pressure against the feet.")
     sensitivity: SensitivityOut = Field(description="How each peak changes with mass, height and segments.")
     cross_check: CrossCheckOut | None = Field(default=None, description="Pinocchio's verdict, if asked.")

@@ -107,6 +107,7 @@ def _finite(x: float) -> float | None:
 
 def _joints(result: Estimate) -> Document:
     mass = result.request.body_mass_kg
+    recorded = isinstance(result, RecordedEstimate)  # no closed form for a recording
     out = {}
     for name in JOINTS:
         need, rated = result.joints[name], result.ratings[name]
@@ -122,7 +123,7 @@ def _joints(result: Estimate) -> Document:
             "rms_moment_nm": need.rms_nm,
             "peak_speed_deg_s": need.peak_speed_deg_s,
             "peak_power_w": need.peak_power_w,
-            "closed_form_peak_moment_nm": result.closed_form.peak_nm[name],
+            "closed_form_peak_moment_nm": None if recorded else result.closed_form.peak_nm[name],
             "rated_peak_torque_nm": rated.rated_peak_torque_nm,
             "rated_rms_torque_nm": rated.rated_rms_torque_nm,
             "rated_peak_power_w": rated.rated_peak_power_w,
@@ -251,15 +252,20 @@ def _simpler(result: Estimate) -> Document:
 def _recording(result: RecordedEstimate) -> Document:
     rise = result.recorded
     return {
-        "seat_off_time_s": rise.seat_off_s - rise.motion.start_s,
+        "seat_off_time_s": rise.seat_off_s if rise.chair else None,
         "seat_off_detected": rise.seat_off_detected,
+        "chair": rise.chair,
         "cutoff_hz": rise.motion.cutoff_hz,
         "duration_s": rise.motion.end_s - rise.motion.start_s,
     }
 
 
 def page_recorded(
-    req: EstimateRequest, recording: Recording, seat_off_time_s: float | None, cutoff_hz: float
+    req: EstimateRequest,
+    recording: Recording,
+    seat_off_time_s: float | None,
+    cutoff_hz: float,
+    chair: bool = True,
 ) -> tuple[PageResult, EstimateResponse]:
     """Return the result page's content for a recorded rise, and the modelled rise beside it.
 
@@ -267,16 +273,13 @@ def page_recorded(
     recording's phase durations, for the angle chart.
     """
     full = req.model_copy(update={"include_profile": True, "include_simpler_models": True})
-    result = estimate_recorded(to_domain(full), recording, seat_off_time_s, cutoff_hz)
-    law, r, sc = result.closed_form.law, result.request, result.scenario
+    result = estimate_recorded(to_domain(full), recording, seat_off_time_s, cutoff_hz, chair)
+    sc = result.scenario
     recorded = PageResult(
         response=finish(full, result),
         profile=profile(result),
         postures=posture_geometry(result),
-        governing={
-            j: law.governing(j, r.body_mass_kg, r.height_m, sc.phase1_duration_s, sc.phase2_duration_s)
-            for j in JOINTS
-        },
+        governing={},  # no closed form for a recording
     )
     motion = full.motion.model_copy(
         update={"phase1_duration_s": sc.phase1_duration_s, "phase2_duration_s": sc.phase2_duration_s}
@@ -285,8 +288,11 @@ def page_recorded(
     return recorded, modelled
 
 
-def recording_from_upload(name: str, text: str) -> Recording:
+def recording_from_upload(name: str, text: str, sex: str = "male", side: str = "mean") -> Recording:
     """Return the recording in an uploaded CSV or OpenSim motion/storage file (by name, or its header).
+
+    ``sex`` places the trunk's segments of an OpenSim full-body motion, read right and left
+    averaged or on one ``side`` ("r", "l").
 
     Raises
     ------
@@ -294,11 +300,15 @@ def recording_from_upload(name: str, text: str) -> Recording:
         For a file the reader refuses, naming its line and column.
     """
     is_opensim = name.lower().endswith((".mot", ".sto")) or "endheader" in text[:4000].lower()
-    return read_mot(text) if is_opensim else read_csv(text)
+    return read_mot(text, sex, side) if is_opensim else read_csv(text)
 
 
 def run_recorded(
-    req: EstimateRequest, recording: Recording, seat_off_time_s: float | None, cutoff_hz: float
+    req: EstimateRequest,
+    recording: Recording,
+    seat_off_time_s: float | None,
+    cutoff_hz: float,
+    chair: bool = True,
 ) -> EstimateResponse:
     """Return the contract response for ``req``'s patient over a recorded motion.
 
@@ -307,7 +317,7 @@ def run_recorded(
     estimator.errors.InputError
         For an impossible patient or a recording the processing cannot carry.
     """
-    result = estimate_recorded(to_domain(req), recording, seat_off_time_s, cutoff_hz)
+    result = estimate_recorded(to_domain(req), recording, seat_off_time_s, cutoff_hz, chair)
     return finish(req, result)
 
 
@@ -340,7 +350,7 @@ def document(req: EstimateRequest, result: Estimate, check: CrossCheck | None = 
     return {
         "joints": _joints(result),
         "model": _model(result),
-        "closed_form": _closed_form(result),
+        "closed_form": None if recorded else _closed_form(result),
         "sensitivity": _sensitivity(result),
         "balance": {
             "cop_min_m": _finite(b.cop_min_m),

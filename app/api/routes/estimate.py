@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Final
+from typing import Annotated, Final, Literal
 
 from fastapi import APIRouter, Depends, File, Form, HTTPException, Request, Response, UploadFile
 from pydantic import ValidationError
@@ -119,18 +119,27 @@ def estimate_recorded_route(
         UploadFile,
         File(
             description="CSV with time_s and ankle_dorsiflexion_deg, knee_flexion_deg, hip_flexion_deg "
-            "(or shank_tilt_deg, thigh_tilt_deg, hat_tilt_deg), or an OpenSim .mot/.sto with our "
-            "coordinate names."
+            "(or shank_tilt_deg, thigh_tilt_deg, hat_tilt_deg), or an OpenSim .mot/.sto: an IK "
+            "result of the full-body model (pelvis_tilt, hip_flexion_r/_l, knee_angle_r/_l, "
+            "lumbar_extension; arm_flex and elbow_flex where present) or our coordinate names."
         ),
     ],
     seat_off_time_s: Annotated[
-        float | None, Form(description="Seat-off from the recording's start [s]; else detected.")
+        float | None, Form(description="Seat-off on the file's own time axis [s]; else detected.")
     ] = None,
+    chair: Annotated[
+        bool, Form(description="false for a rise without a chair (a squat): all of it is phase 2.")
+    ] = True,
+    side: Annotated[
+        Literal["mean", "r", "l"],
+        Form(description="OpenSim motions: right and left averaged, or one side."),
+    ] = "mean",
     cutoff_hz: Annotated[
         float, Form(description="Low-pass cut-off [Hz]; 0 or less: no filter.", le=50.0)
     ] = DEFAULT_CUTOFF_HZ,
 ) -> EstimateResponse:
     """Return the EstimateResponse for the recorded motion; bad files are refused with line numbers."""
     settings = json_part(EstimateRequest, request, "request")
-    recording = recording_from_upload(file.filename or "", text_file(file, MAX_RECORDING_BYTES))
-    return run_recorded(settings, recording, seat_off_time_s, cutoff_hz)
+    text = text_file(file, MAX_RECORDING_BYTES)
+    recording = recording_from_upload(file.filename or "", text, settings.patient.sex, side)
+    return run_recorded(settings, recording, seat_off_time_s, cutoff_hz, chair)
