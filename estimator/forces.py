@@ -136,7 +136,7 @@ def check_against(wrench: FloorWrench, start_s: float, end_s: float, foot_length
     loaded = wrench.force_n[:, 1] > 0.1 * np.max(wrench.force_n[:, 1])
     cop = wrench.ankle_moment_nm[loaded] / wrench.force_n[loaded, 1]
     if np.min(np.abs(cop)) > foot_length_m:
-        raise _fail(
+        raise InputError(
             "ankle_x_m",
             f"every centre of pressure lies over {foot_length_m:.2f} m (a foot's length) from the ankle "
             f"(nearest {np.min(np.abs(cop)):.2f} m): is the ankle in the forces' frame, forward as x?",

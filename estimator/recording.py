@@ -239,13 +239,15 @@ def _units(columns: dict[str, FloatArray], degrees: bool, line: int) -> None:
                 name,
             )
     if degrees:
-        legs = [n for n in columns if n.startswith(OPENSIM_SIDED)]
-        if legs and all(np.ptp(columns[n]) < RISE_RANGE_DEG for n in legs):
+        # Every hip and knee column moves more than this in a rise: one that does not holds
+        # radians, alone (mixed units) or with the others.
+        still = [n for n in columns if n.startswith(OPENSIM_SIDED) and np.ptp(columns[n]) < RISE_RANGE_DEG]
+        if still:
             raise _fail(
                 line,
                 f"moves less than {RISE_RANGE_DEG:g} over the recording: radians in a file marked "
                 "inDegrees=yes, or no rise",
-                legs[0],
+                still[0],
             )
 
 

@@ -29,18 +29,18 @@ def json_part(model: type[Part], text: str, name: str) -> Part:
         ) from None
 
 
-def text_file(file: UploadFile, limit_bytes: int) -> str:
+def text_file(file: UploadFile, limit_bytes: int, part: str = "file") -> str:
     """Return an uploaded file as text (UTF-8, a byte-order mark allowed), read in memory.
 
     Raises
     ------
     ProblemError
-        422 on ``file`` when it is larger than ``limit_bytes`` or not UTF-8.
+        422 on the ``part`` when it is larger than ``limit_bytes`` or not UTF-8.
     """
     raw = file.file.read(limit_bytes + 1)
     if len(raw) > limit_bytes:
-        raise ProblemError(invalid([FieldProblem(field="file", message=f"at most {limit_bytes / 1e6:g} MB")]))
+        raise ProblemError(invalid([FieldProblem(field=part, message=f"at most {limit_bytes / 1e6:g} MB")]))
     try:
         return raw.decode("utf-8-sig")
     except UnicodeDecodeError:
-        raise ProblemError(invalid([FieldProblem(field="file", message="must be UTF-8 text")])) from None
+        raise ProblemError(invalid([FieldProblem(field=part, message="must be UTF-8 text")])) from None

@@ -424,6 +424,32 @@ class SimplerModelsOut(_Out):
     sip_difference_percent: float = Field(description="(SIP - three-link) / three-link [%].")
 
 
+class TopDownJointOut(_Out):
+    """One joint's kinematics-only moment, beside the bottom-up one the plates give."""
+
+    peak_moment_nm: float = Field(
+        description="Largest |moment| over phase 2 from the angles alone (top-down), both legs [N*m]."
+    )
+
+
+class TopDownOut(_Out):
+    """The kinematics-only (top-down) peaks of the three joints."""
+
+    ankle: TopDownJointOut = Field(description="The ankle, plantarflexor positive.")
+    knee: TopDownJointOut = Field(description="The knee, extensor positive.")
+    hip: TopDownJointOut = Field(description="The hip, extensor positive.")
+
+
+class ResidualOut(_Out):
+    """Measured minus implied floor wrench over phase 2, as OpenSim's residual reports."""
+
+    force_peak_n: float = Field(description="Largest |measured minus implied floor force| [N].")
+    force_rms_n: float = Field(description="RMS of |measured minus implied floor force| [N].")
+    ankle_moment_peak_nm: float = Field(
+        description="Largest |measured minus implied floor moment about the ankle| [N*m]."
+    )
+
+
 class RecordingOut(_Out):
     """How a recorded motion was processed."""
 
@@ -434,6 +460,17 @@ class RecordingOut(_Out):
     chair: bool = Field(description="False for a rise without a chair: all of it is phase 2.")
     cutoff_hz: float | None = Field(description="Low-pass cut-off; null when unfiltered [Hz].")
     duration_s: float = Field(description="Recorded rise [s].")
+    force_plates: bool = Field(
+        default=False,
+        description="True when force plates were given: joints then hold phase 2's bottom-up moments, "
+        "from the measured floor force, as OpenSim's Inverse Dynamics computes them.",
+    )
+    top_down: TopDownOut | None = Field(
+        default=None, description="With force plates: the kinematics-only peaks beside the bottom-up ones."
+    )
+    residual: ResidualOut | None = Field(
+        default=None, description="With force plates: measured minus implied floor wrench."
+    )
 
 
 class EstimateResponse(_Out):

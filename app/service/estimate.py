@@ -25,6 +25,7 @@ from estimator.engine import CrossCheck
 from estimator.errors import InputError
 from estimator.estimate import Estimate, cross_check, estimate, estimate_many
 from estimator.export import export
+from estimator.forces import FloorWrench, read_forces
 from estimator.inputs import Angles, EstimateInput, FootValues, SegmentValues
 from estimator.joints import JOINTS
 from estimator.posture import Posture
@@ -251,12 +252,24 @@ def _simpler(result: Estimate) -> Document:
 
 def _recording(result: RecordedEstimate) -> Document:
     rise = result.recorded
+    plates = rise.plates
     return {
         "seat_off_time_s": rise.seat_off_s if rise.chair else None,
         "seat_off_detected": rise.seat_off_detected,
         "chair": rise.chair,
         "cutoff_hz": rise.motion.cutoff_hz,
         "duration_s": rise.motion.end_s - rise.motion.start_s,
+        "force_plates": plates is not None,
+        "top_down": None
+        if plates is None
+        else {name: {"peak_moment_nm": float(plates.top_down_peak_nm[j])} for j, name in enumerate(JOINTS)},
+        "residual": None
+        if plates is None
+        else {
+            "force_peak_n": plates.residual_force_peak_n,
+            "force_rms_n": plates.residual_force_rms_n,
+            "ankle_moment_peak_nm": plates.residual_moment_peak_nm,
+        },
     }
 
 
@@ -266,6 +279,7 @@ def page_recorded(
     seat_off_time_s: float | None,
     cutoff_hz: float,
     chair: bool = True,
+    forces: FloorWrench | None = None,
 ) -> tuple[PageResult, EstimateResponse]:
     """Return the result page's content for a recorded rise, and the modelled rise beside it.
 
@@ -273,7 +287,7 @@ def page_recorded(
     recording's phase durations, for the angle chart.
     """
     full = req.model_copy(update={"include_profile": True, "include_simpler_models": True})
-    result = estimate_recorded(to_domain(full), recording, seat_off_time_s, cutoff_hz, chair)
+    result = estimate_recorded(to_domain(full), recording, seat_off_time_s, cutoff_hz, chair, forces)
     sc = result.scenario
     recorded = PageResult(
         response=finish(full, result),
@@ -282,7 +296,10 @@ def page_recorded(
         governing={},  # no closed form for a recording
     )
     motion = full.motion.model_copy(
-        update={"phase1_duration_s": sc.phase1_duration_s, "phase2_duration_s": sc.phase2_duration_s}
+        update={
+            "phase1_duration_s": sc.phase1_duration_s or full.motion.phase1_duration_s,
+            "phase2_duration_s": sc.phase2_duration_s,
+        }
     )
     modelled = run(full.model_copy(update={"motion": motion, "cross_check": False}))
     return recorded, modelled
@@ -303,12 +320,47 @@ def recording_from_upload(name: str, text: str, sex: str = "male", side: str = "
     return read_mot(text, sex, side) if is_opensim else read_csv(text)
 
 
+def forces_from_upload(
+    text: str | None, ankle_x_m: float | None, ankle_z_m: float | None, x_backward: bool = False
+) -> FloorWrench | None:
+    """Return the floor wrench of an uploaded forces file about the given ankle; None without one.
+
+    Raises
+    ------
+    estimator.errors.InputError
+        Naming ``ankle_x_m`` or ``ankle_z_m`` when the ankle is missing or not finite with a
+        forces file, ``forces`` when the ankle comes without one, and the forces part's
+        column for a file the reader refuses.
+    """
+    ankle = {"ankle_x_m": ankle_x_m, "ankle_z_m": ankle_z_m}
+    if text is None:
+        given = [name for name, value in ankle.items() if value is not None]
+        if given:
+            raise InputError(
+                "forces",
+                f"{' and '.join(given)} place the ankle in a forces file: upload it as the forces part",
+            )
+        return None
+    position = []
+    for name, value in ankle.items():
+        if value is None:
+            raise InputError(
+                name,
+                "the ankle joint centre's position in the forces file's frame is needed with force plates",
+            )
+        if not math.isfinite(value):
+            raise InputError(name, "must be a finite number")
+        position.append(value)
+    return read_forces(text, position[0], position[1], x_backward)
+
+
 def run_recorded(
     req: EstimateRequest,
     recording: Recording,
     seat_off_time_s: float | None,
     cutoff_hz: float,
     chair: bool = True,
+    forces: FloorWrench | None = None,
 ) -> EstimateResponse:
     """Return the contract response for ``req``'s patient over a recorded motion.
 
@@ -317,7 +369,7 @@ def run_recorded(
     estimator.errors.InputError
         For an impossible patient or a recording the processing cannot carry.
     """
-    result = estimate_recorded(to_domain(req), recording, seat_off_time_s, cutoff_hz, chair)
+    result = estimate_recorded(to_domain(req), recording, seat_off_time_s, cutoff_hz, chair, forces)
     return finish(req, result)
 
 

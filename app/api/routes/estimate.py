@@ -12,7 +12,15 @@ from app.api.responses import problem
 from app.api.uploads import json_part, text_file
 from app.contract.estimate import BatchItem, BatchRequest, BatchResponse, EstimateRequest, EstimateResponse
 from app.contract.problems import Problem, field_problems, from_input_error, invalid
-from app.service.estimate import finish, profile_of, recording_from_upload, run_many, run_recorded, to_domain
+from app.service.estimate import (
+    finish,
+    forces_from_upload,
+    profile_of,
+    recording_from_upload,
+    run_many,
+    run_recorded,
+    to_domain,
+)
 from app.service.files import attachment, profile_csv
 from app.settings import Settings, app_settings
 from estimator.errors import InputError
@@ -137,9 +145,34 @@ def estimate_recorded_route(
     cutoff_hz: Annotated[
         float, Form(description="Low-pass cut-off [Hz]; 0 or less: no filter.", le=50.0)
     ] = DEFAULT_CUTOFF_HZ,
+    forces: Annotated[
+        UploadFile | None,
+        File(
+            description="Optional force plates: an OpenSim external-loads .mot (per plate <p>_vx, _vy, "
+            "_px, _py and the free moment; one or more plates, added) or a CSV with time_s, grf_x_n, "
+            "grf_z_n, cop_x_m. With them phase 2's moments are bottom-up from the measured floor "
+            "force; recording.top_down and recording.residual hold the kinematics-only peaks and the "
+            "measured minus implied floor wrench."
+        ),
+    ] = None,
+    ankle_x_m: Annotated[
+        float | None,
+        Form(description="With forces: the ankle joint centre's forward position in the forces' frame [m]."),
+    ] = None,
+    ankle_z_m: Annotated[
+        float | None,
+        Form(
+            description="With forces: the ankle joint centre's height in the forces' frame (OpenSim y) [m]."
+        ),
+    ] = None,
+    forces_x_backward: Annotated[
+        bool, Form(description="true when the forces' x points backward (the patient faces -x).")
+    ] = False,
 ) -> EstimateResponse:
     """Return the EstimateResponse for the recorded motion; bad files are refused with line numbers."""
     settings = json_part(EstimateRequest, request, "request")
     text = text_file(file, MAX_RECORDING_BYTES)
+    plates = None if forces is None else text_file(forces, MAX_RECORDING_BYTES, "forces")
+    wrench = forces_from_upload(plates, ankle_x_m, ankle_z_m, forces_x_backward)
     recording = recording_from_upload(file.filename or "", text, settings.patient.sex, side)
-    return run_recorded(settings, recording, seat_off_time_s, cutoff_hz, chair)
+    return run_recorded(settings, recording, seat_off_time_s, cutoff_hz, chair, wrench)

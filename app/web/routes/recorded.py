@@ -15,7 +15,7 @@ from typing import Any
 from fastapi import APIRouter, Request, Response
 from fastapi.responses import HTMLResponse
 
-from app.service.estimate import page_recorded, profile_of, recording_from_upload
+from app.service.estimate import forces_from_upload, page_recorded, profile_of, recording_from_upload
 from app.web import charts, forms, patient
 from app.web.routes.calculator import result_context
 from app.web.templating import TEMPLATES
@@ -25,6 +25,28 @@ from estimator.recorded import DEFAULT_CUTOFF_HZ
 
 router = APIRouter(include_in_schema=False)
 MAX_UPLOAD_BYTES = 10_000_000
+#: The page's name of each estimator field an error can name.
+PAGE_FIELDS = {
+    "seat_off_time_s": "seat_off",
+    "cutoff_hz": "cutoff",
+    "ankle_x_m": "ankle_x",
+    "ankle_z_m": "ankle_z",
+}
+
+
+async def _text(upload: object, part: str, errors: dict[str, str]) -> tuple[str | None, str]:
+    """Return an uploaded part's text and name, or (None, "") with the error, if it is not text."""
+    if upload is None or isinstance(upload, str) or not getattr(upload, "filename", ""):
+        return None, ""
+    raw = await upload.read(MAX_UPLOAD_BYTES + 1)  # type: ignore[attr-defined]
+    if len(raw) > MAX_UPLOAD_BYTES:
+        errors[part] = "The file is larger than 10 MB."
+        return None, ""
+    try:
+        return raw.decode("utf-8-sig"), str(getattr(upload, "filename", ""))
+    except UnicodeDecodeError:
+        errors[part] = "The file must be UTF-8 text (CSV or OpenSim .mot/.sto)."
+        return None, ""
 
 
 def _number(text: str, field: str, errors: dict[str, str]) -> float | None:
@@ -46,9 +68,9 @@ def _number(text: str, field: str, errors: dict[str, str]) -> float | None:
 async def recorded_page(request: Request) -> Response:
     """Return the upload form, and the results of an uploaded recording."""
     errors: dict[str, str] = {}
-    values = {"seat_off": "", "cutoff": f"{DEFAULT_CUTOFF_HZ:g}"}
+    values = {"seat_off": "", "cutoff": f"{DEFAULT_CUTOFF_HZ:g}", "ankle_x": "", "ankle_z": ""}
     typed: dict[str, str] | None = None
-    text, name = None, ""
+    text, name, plates = None, "", None
     if request.method == "POST":
         posted = await request.form()
         try:
@@ -56,19 +78,12 @@ async def recorded_page(request: Request) -> Response:
             for key in values:
                 if key in typed:
                     values[key] = typed[key]
-            upload = posted.get("file")
-            if upload is not None and not isinstance(upload, str) and upload.filename:
-                name = upload.filename
-                raw = await upload.read(MAX_UPLOAD_BYTES + 1)
-                if len(raw) > MAX_UPLOAD_BYTES:
-                    errors["file"] = "The file is larger than 10 MB."
-                else:
-                    try:
-                        text = raw.decode("utf-8-sig")
-                    except UnicodeDecodeError:
-                        errors["file"] = "The file must be UTF-8 text (CSV or OpenSim .mot/.sto)."
-            elif "file" not in errors:
+            for box in ("no_chair", "x_backward"):
+                values[box] = "on" if box in typed else ""
+            text, name = await _text(posted.get("file"), "file", errors)
+            if text is None and "file" not in errors:
                 errors["file"] = "Choose the recording to upload."
+            plates, _ = await _text(posted.get("forces"), "forces", errors)
         finally:
             await posted.close()  # nothing of the upload outlives the request
     patient_form, estimate_request = patient.read(request.query_params, typed)
@@ -86,19 +101,24 @@ async def recorded_page(request: Request) -> Response:
     if estimate_request is not None and text is not None and not errors:
         seat_off = _number(values["seat_off"], "seat_off", errors)
         cutoff = _number(values["cutoff"], "cutoff", errors)
+        ankle_x = _number(values["ankle_x"], "ankle_x", errors)
+        ankle_z = _number(values["ankle_z"], "ankle_z", errors)
         if not errors:
             try:
-                recording = recording_from_upload(name, text)
+                wrench = forces_from_upload(plates, ankle_x, ankle_z, bool(values.get("x_backward")))
+                recording = recording_from_upload(name, text, estimate_request.patient.sex)
                 result, modelled = page_recorded(
-                    estimate_request, recording, seat_off, DEFAULT_CUTOFF_HZ if cutoff is None else cutoff
+                    estimate_request,
+                    recording,
+                    seat_off,
+                    DEFAULT_CUTOFF_HZ if cutoff is None else cutoff,
+                    chair=not values.get("no_chair"),
+                    forces=wrench,
                 )
             except InputError as exc:
-                where = (
-                    "seat_off"
-                    if exc.field == "seat_off_time_s"
-                    else ("cutoff" if exc.field == "cutoff_hz" else "file")
-                )
-                errors[where] = f"{exc.field}: {exc.message}" if where == "file" else exc.message
+                part = "forces" if exc.field.startswith("forces") else "file"
+                where = PAGE_FIELDS.get(exc.field, part)
+                errors[where] = f"{exc.field}: {exc.message}" if where in ("file", "forces") else exc.message
             else:
                 context.update(result_context(estimate_request, result))
                 rec, mod = profile_of(result.response), profile_of(modelled)
