@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from estimator.dynamics import FloatArray
+from estimator.dynamics import Chain, FloatArray, floor_force, joint_positions
 from estimator.errors import InputError
 
 
@@ -154,14 +154,34 @@ def bottom_up(
     measured_n: FloatArray,
     measured_ankle_nm: FloatArray,
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """Return bottom-up moments (n, 3), residual force (n, 2) and residual ankle moment (n,).
+    """Return bottom-up moments (..., n, 3), residual force (..., n, 2) and ankle moment (..., n).
 
-    ``joints_m`` (n, 3, 2) holds ankle, knee and hip positions relative to the ankle [m];
-    ``top_down_nm`` (n, 3) the kinematics-only moments, whose ankle column is the implied
-    floor moment about the ankle; ``implied_n`` (n, 2) the implied floor force.
+    ``joints_m`` (..., n, 3, 2) holds ankle, knee and hip positions relative to the ankle [m];
+    ``top_down_nm`` (..., n, 3) the kinematics-only moments, whose ankle column is the implied
+    floor moment about the ankle; ``implied_n`` (..., n, 2) the implied floor force; the
+    measured force (n, 2) and moment (n,) broadcast over any leading axes (noise draws).
     """
     d_force = measured_n - implied_n
-    d_ankle = measured_ankle_nm - top_down_nm[:, 0]
-    arm = joints_m[:, :1, :] - joints_m  # (n, 3, 2): from each joint to the ankle
-    d_joint = d_ankle[:, None] + arm[..., 0] * d_force[:, None, 1] - arm[..., 1] * d_force[:, None, 0]
+    d_ankle = measured_ankle_nm - top_down_nm[..., 0]
+    arm = joints_m[..., :1, :] - joints_m  # (..., n, 3, 2): from each joint to the ankle
+    d_joint = d_ankle[..., None] + arm[..., 0] * d_force[..., None, 1] - arm[..., 1] * d_force[..., None, 0]
     return top_down_nm + JOINT_SIGN * d_joint, d_force, d_ankle
+
+
+def plated_moments(
+    chain: Chain,
+    q: FloatArray,
+    qd: FloatArray,
+    qdd: FloatArray,
+    gravity: float,
+    top_down_nm: FloatArray,
+    measured: FloatArray,
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Return :func:`bottom_up`'s moments and residuals for motion ``q, qd, qdd`` (..., n, 3) [rad].
+
+    ``top_down_nm`` (..., n, 3) are that motion's kinematics-only moments [N*m] and ``measured``
+    (n, 3) the measured floor force x, z [N] and moment about the ankle [N*m].
+    """
+    implied = floor_force(chain, q, qd, qdd, gravity)
+    joints = joint_positions(chain, q)[..., :3, :]
+    return bottom_up(top_down_nm, implied, joints, measured[:, :2], measured[:, 2])

@@ -3,14 +3,7 @@
 The recording (:mod:`estimator.recording`) is processed as OpenSim's Inverse Dynamics Tool
 does (``lowpass_cutoff_frequency_for_coordinates``; a negative cut-off turns filtering off):
 
-1. resample to :data:`RATE_HZ` by cubic interpolation;
-2. low-pass the angles with a zero-lag Butterworth filter (``scipy.signal.butter`` and
-   ``filtfilt``) of :data:`FILTER_ORDER` run forwards and backwards, the cut-off raised so
-   that the two passes together fall 3 dB at it (Winter 2009, sec. 3.4.4.3); default
-   :data:`DEFAULT_CUTOFF_HZ`;
-3. fit an interpolating quintic spline to the filtered angles
-   (``scipy.interpolate.make_interp_spline``, k = 5) and differentiate it analytically for
-   velocities and accelerations;
+1.-3. resample, low-pass and spline the angles (:mod:`estimator.smoothing`);
 4. split at seat-off (given, or detected as the onset of knee extension: the last instant
    before the fastest knee extension at which extension ran slower than
    :data:`SEAT_OFF_FRACTION` of that peak) and run the same inverse dynamics, peaks, balance
@@ -25,99 +18,29 @@ from typing import Final
 
 import numpy as np
 from scipy.integrate import simpson
-from scipy.interpolate import BSpline, make_interp_spline
-from scipy.signal import butter, filtfilt
+from scipy.interpolate import BSpline
 
 from estimator import cautions
 from estimator.balance import centre_of_pressure, check
 from estimator.cohort import CohortSummary
-from estimator.dynamics import FloatArray, floor_force, joint_moments, joint_positions
+from estimator.dynamics import FloatArray, floor_force, joint_moments
 from estimator.errors import InputError
 from estimator.estimate import ClosedForm, Estimate, law_for
-from estimator.forces import FloorWrench, bottom_up, check_against
+from estimator.forces import FloorWrench, check_against, plated_moments
 from estimator.inputs import EstimateInput, proportions, resolve_body
 from estimator.joints import JOINTS, LOADED
 from estimator.peaks import grid_peaks
 from estimator.posture import Posture
 from estimator.rating import rate
-from estimator.recording import MIN_SAMPLES, Recording
+from estimator.recording import Recording
 from estimator.scenario import Phase, Scenario
 from estimator.sensitivity import fixed_motion_sensitivity
+from estimator.smoothing import DEFAULT_CUTOFF_HZ, SmoothMotion, smooth, smooth_wrench
 from estimator.trajectory import Samples
+from estimator.uncertainty import PeakBand, peak_band
 from estimator.unit_rise import GRID_POINTS, PROFILE_STRIDE
 
-#: Default cut-off. Sit-to-stand is slower than gait (a rise's content lies below 2 Hz):
-#: on a synthetic minimum-jerk rise 4 Hz changes the peaks by at most 0.3 %, while 6 Hz
-#: lets marker-level noise (0.1 deg) through to the accelerations many times over.
-DEFAULT_CUTOFF_HZ: Final = 4.0
-RATE_HZ: Final = 200.0
-#: Butterworth order; run forwards and backwards it falls 160 dB per decade, which an
-#: acceleration (rising 80 dB per decade on white noise) needs to stay bounded.
-FILTER_ORDER: Final = 4
-#: Cut-off correction for the two passes: (2^(1/2) - 1)^(1 / (2 n)) (Winter 2009, eq. 3.16
-#: for n = 2; 0.8956 for n = 4), so that together they fall 3 dB at the cut-off.
-TWO_PASS_CORRECTION: Final = (2.0**0.5 - 1.0) ** (1.0 / (2 * FILTER_ORDER))
 SEAT_OFF_FRACTION: Final = 0.05
-#: The sampling rate must be at least this many times the cut-off.
-RATE_PER_CUTOFF: Final = 4.0
-
-
-@dataclass(frozen=True)
-class SmoothMotion:
-    """The processed motion: a quintic spline of the filtered angles.
-
-    Attributes
-    ----------
-    start_s, end_s : float
-        Span. [s]
-    spline : BSpline
-        Angles [rad] against time [s]; its derivatives give velocities and accelerations.
-    cutoff_hz : float or None
-        The filter's cut-off, None when unfiltered. [Hz]
-    """
-
-    start_s: float
-    end_s: float
-    spline: BSpline
-    cutoff_hz: float | None
-
-    def at(self, t: FloatArray) -> Samples:
-        """Return angles, velocities and accelerations at times ``t`` (n,)."""
-        t = np.asarray(t, dtype=float)
-        return Samples(s=t, q=self.spline(t), qd=self.spline(t, 1), qdd=self.spline(t, 2))
-
-
-def smooth(recording: Recording, cutoff_hz: float = DEFAULT_CUTOFF_HZ) -> SmoothMotion:
-    """Return the recording resampled, filtered and splined (cut-off <= 0: no filter).
-
-    Raises
-    ------
-    InputError
-        When the recording's rate is too coarse for the cut-off.
-    """
-    t = recording.time_s
-    rate = (len(t) - 1) / (t[-1] - t[0])
-    filtered = cutoff_hz > 0
-    if filtered and rate < RATE_PER_CUTOFF * cutoff_hz:
-        raise InputError(
-            "cutoff_hz",
-            f"the recording's {rate:.1f} Hz is too coarse for a {cutoff_hz:g} Hz cut-off: record at "
-            f"{RATE_PER_CUTOFF * cutoff_hz:g} Hz or more, or lower the cut-off",
-        )
-    n = max(round((t[-1] - t[0]) * RATE_HZ) + 1, MIN_SAMPLES)
-    grid = np.linspace(t[0], t[-1], n)
-    uniform = make_interp_spline(t, recording.angles, k=3)(grid)
-    if filtered:
-        fs = (n - 1) / (t[-1] - t[0])
-        wn = min(cutoff_hz / TWO_PASS_CORRECTION / (fs / 2.0), 0.99)
-        b, a = butter(FILTER_ORDER, wn)
-        uniform = filtfilt(b, a, uniform, axis=0)
-    return SmoothMotion(
-        start_s=float(t[0]),
-        end_s=float(t[-1]),
-        spline=make_interp_spline(grid, uniform, k=5),
-        cutoff_hz=cutoff_hz if filtered else None,
-    )
 
 
 def detect_seat_off(motion: SmoothMotion) -> float:
@@ -149,19 +72,6 @@ class PlateFigures:
     residual_moment_peak_nm: float
 
 
-def smooth_wrench(wrench: FloorWrench, motion: SmoothMotion) -> BSpline:
-    """Return force (x, z) and ankle moment, resampled and filtered as the angles, as a spline."""
-    n = max(round((motion.end_s - motion.start_s) * RATE_HZ) + 1, MIN_SAMPLES)
-    grid = np.linspace(motion.start_s, motion.end_s, n)
-    raw = np.column_stack([wrench.force_n, wrench.ankle_moment_nm])
-    uniform = np.column_stack([np.interp(grid, wrench.time_s, raw[:, c]) for c in range(3)])
-    if motion.cutoff_hz is not None:
-        fs = (n - 1) / (motion.end_s - motion.start_s)
-        b, a = butter(FILTER_ORDER, min(motion.cutoff_hz / TWO_PASS_CORRECTION / (fs / 2.0), 0.99))
-        uniform = filtfilt(b, a, uniform, axis=0)
-    return make_interp_spline(grid, uniform, k=3)
-
-
 @dataclass(frozen=True)
 class RecordedRise:
     """The recorded rise on the analysis grid of each phase, at the patient's size."""
@@ -174,6 +84,7 @@ class RecordedRise:
     cop_m: FloatArray
     chair: bool = True
     plates: PlateFigures | None = None
+    band: PeakBand | None = None
 
 
 def analyse(
@@ -188,7 +99,7 @@ def analyse(
 
     Without a ``chair`` phase 1 lasts no time and every phase-1 figure is zero. With a
     measured floor ``wrench`` (:func:`smooth_wrench`), phase 2's moments are bottom-up
-    (:func:`estimator.forces.bottom_up`); phase 1's stay top-down, the seat's share unmeasured.
+    (:func:`estimator.forces.plated_moments`); phase 1's stay top-down, the seat's share unmeasured.
     """
     chain, g = scenario_body.chain, scenario_body.gravity
     bounds = ((motion.start_s, seat_off_s), (seat_off_s, motion.end_s))
@@ -200,12 +111,8 @@ def analyse(
         m = motion.at(t)
         moment = joint_moments(chain, m.q, m.qd, m.qdd, g)
         if number == 2 and wrench is not None:
-            measured = wrench(t)
-            implied = floor_force(chain, m.q, m.qd, m.qdd, g)
             top_down = moment
-            moment, d_force, d_moment = bottom_up(
-                moment, implied, joint_positions(chain, m.q)[:, :3, :], measured[:, :2], measured[:, 2]
-            )
+            moment, d_force, d_moment = plated_moments(chain, m.q, m.qd, m.qdd, g, top_down, wrench(t))
             magnitude = np.hypot(d_force[:, 0], d_force[:, 1])
             plates = PlateFigures(
                 top_down_peak_nm=np.abs(grid_peaks(s, top_down)[1]),
@@ -341,6 +248,8 @@ def estimate_recorded(
         check_against(forces, motion.start_s, motion.end_s, body.foot.length_m)
         wrench = smooth_wrench(forces, motion)
     rise = analyse(scenario, motion, seat_off, detected, chair, wrench)
+    bounds = ((motion.start_s, seat_off), (seat_off, motion.end_s))
+    rise = replace(rise, band=peak_band(scenario, recording, bounds, cutoff_hz, wrench))
     times = (scenario.phase1_duration_s, scenario.phase2_duration_s)
     joints = {name: rise.summary.joint(times, 0, j) for j, name in enumerate(JOINTS)}
     law = law_for(request)

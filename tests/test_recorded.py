@@ -16,10 +16,11 @@ from estimator.export import to_mot
 from estimator.inputs import EstimateInput
 from estimator.joints import JOINTS
 from estimator.profile import posture_geometry
-from estimator.recorded import detect_seat_off, estimate_recorded, smooth
+from estimator.recorded import detect_seat_off, estimate_recorded
 from estimator.recording import Recording, read_csv, read_mot
 from estimator.scenario import Phase
 from estimator.simple_models import compare, single_pendulum, tip
+from estimator.smoothing import smooth
 from estimator.trajectory import Samples
 from tests.reference import body_links, posture_points
 

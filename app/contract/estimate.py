@@ -450,6 +450,31 @@ class ResidualOut(_Out):
     )
 
 
+class BandJointOut(_Out):
+    """The spread of one joint's peak over noise draws like the recording's own."""
+
+    peak_low_nm: float = Field(
+        description="2.5th percentile of the peak |moment| over the draws, both legs [N*m]."
+    )
+    peak_high_nm: float = Field(description="97.5th percentile of the peak |moment| over the draws [N*m].")
+    angle_noise_deg: float = Field(
+        description="The joint angle's noise: RMS of raw minus low-passed recorded angle [deg]."
+    )
+
+
+class UncertaintyOut(_Out):
+    """Each peak's band: the angles' noise estimated from the file and replayed over many draws.
+
+    Peaks of noisy signals are biased upwards, so the band tends to sit above the true peak;
+    it is the spread of the estimate, not a confidence interval around the truth.
+    """
+
+    ankle: BandJointOut = Field(description="The ankle's peak.")
+    knee: BandJointOut = Field(description="The knee's peak.")
+    hip: BandJointOut = Field(description="The hip's peak.")
+    draws: int = Field(description="Noise draws, each processed as the recording was.")
+
+
 class RecordingOut(_Out):
     """How a recorded motion was processed."""
 
@@ -470,6 +495,11 @@ class RecordingOut(_Out):
     )
     residual: ResidualOut | None = Field(
         default=None, description="With force plates: measured minus implied floor wrench."
+    )
+    uncertainty: UncertaintyOut | None = Field(
+        default=None,
+        description="Each peak's 2.5-97.5 % band over noise draws; peaks of noisy signals are biased "
+        "upwards, so it tends to sit above the true peak.",
     )
 
 

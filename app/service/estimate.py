@@ -35,6 +35,7 @@ from estimator.recorded import RecordedEstimate, estimate_recorded
 from estimator.recording import Recording, read_csv, read_mot
 from estimator.sensitivity import PARAMETERS
 from estimator.simple_models import compare as compare_simpler
+from estimator.uncertainty import PeakBand
 
 #: Words for the sign of each joint's peak (physics.md: positive is the first).
 DIRECTIONS = {
@@ -250,10 +251,26 @@ def _simpler(result: Estimate) -> Document:
     }
 
 
+def _band(band: PeakBand | None) -> Document | None:
+    if band is None:
+        return None
+    out: Document = {
+        name: {
+            "peak_low_nm": float(band.low_nm[j]),
+            "peak_high_nm": float(band.high_nm[j]),
+            "angle_noise_deg": math.degrees(float(band.noise_rad[j])),
+        }
+        for j, name in enumerate(JOINTS)
+    }
+    out["draws"] = band.draws
+    return out
+
+
 def _recording(result: RecordedEstimate) -> Document:
     rise = result.recorded
     plates = rise.plates
     return {
+        "uncertainty": _band(rise.band),
         "seat_off_time_s": rise.seat_off_s if rise.chair else None,
         "seat_off_detected": rise.seat_off_detected,
         "chair": rise.chair,
