@@ -45,7 +45,7 @@ unit: $(TEST_STAMP) $(CHROMIUM)
 # Figures and ratios of one run on this machine (README, Performance); wrk is Debian's.
 bench: $(TEST_STAMP) $(WRK)
 	$(BIN)/python bench/run.py
-	$(BIN)/python docs/validation.py
+	$(BIN)/python -m docs.validation
 	$(BIN)/python bench/http_load.py
 	$(BIN)/python bench/load.py
 	$(BIN)/python bench/load.py --workers 2
@@ -72,7 +72,7 @@ $(WRK):
 
 # docs/validation.md: the default rise beside published sit-to-stand figures, from the estimates.
 validation: $(TEST_STAMP)
-	$(BIN)/python docs/validation.py
+	$(BIN)/python -m docs.validation
 
 screenshots: $(TEST_STAMP) $(CHROMIUM)
 	$(BIN)/python docs/screenshots.py

@@ -1,6 +1,8 @@
 """Write docs/validation.md: the product's default rise beside published sit-to-stand figures.
 
-`make validation` writes the page (`make bench` too); tests/test_validation.py checks that
+`make validation` writes the page (`make bench` too; run as `python -m docs.validation` from the
+repository's root, so that tests/gait_lab.py, the lab squat's loader, is importable);
+tests/test_validation.py checks that
 the committed page is what this script produces now and that every row it calls an
 agreement is one. No figure on the page is typed in by hand: each comes from an estimate.
 
@@ -33,6 +35,7 @@ import numpy as np
 
 from estimator.estimate import Estimate, estimate
 from estimator.inputs import EstimateInput
+from tests import gait_lab
 
 OUT = Path(__file__).with_name("validation.md")
 MASS_KG, HEIGHT_M = 75.0, 1.75
@@ -231,6 +234,97 @@ def rows(figs: list[Figures]) -> list[Row]:
     ]
 
 
+SQUAT_CASES = (
+    ("with plates, table lengths", True, False),
+    ("with plates, the lab's measured lengths", True, True),
+    ("kinematics only, table lengths", False, False),
+    ("kinematics only, the lab's measured lengths", False, True),
+)
+
+
+@dataclass(frozen=True)
+class SquatRow:
+    """One joint of one way of estimating the lab squat, beside the lab's own inverse dynamics."""
+
+    case: str
+    joint: str
+    lab_nm: float
+    ours_nm: float
+    error: float
+    shape: float
+    verdict: str
+    sentence: str
+
+
+def squat_rows() -> list[SquatRow]:
+    """Return per case and joint our peak, the lab's, the error and the shape, with a verdict."""
+    lab = np.max(np.abs(gait_lab.lab_moments()[1]), axis=0)
+    out = []
+    for case, plates, measured in SQUAT_CASES:
+        result = gait_lab.ours(plates, gait_lab.measured_lengths() if measured else gait_lab.PATIENT)
+        errors, shapes = gait_lab.compare(result)
+        for j, joint in enumerate(gait_lab.JOINTS):
+            error, shape = errors[joint], shapes[joint]
+            limit = gait_lab.tolerance(plates, measured, joint)
+            if not plates and joint == "ankle":
+                verdict = "unreliable"
+                sentence = (
+                    "unreliable, as the page says without plates: the ankle carries the whole body's "
+                    "momentum through twice-differentiated angles; the issue sets it no tolerance."
+                )
+            elif gait_lab.meets(plates, measured, joint, error, shape):
+                verdict = "yes"
+                sentence = f"meets issue 20's tolerance (within {limit:.0%}" + (
+                    f", shape r at least {gait_lab.MIN_SHAPE})." if plates else ")."
+                )
+            else:
+                verdict = "no"
+                sentence = f"misses issue 20's tolerance (within {limit:.0%}" + (
+                    f", shape r at least {gait_lab.MIN_SHAPE})." if plates else ")."
+                )
+            out.append(
+                SquatRow(
+                    case, joint, float(lab[j]), result.joints[joint].peak_nm, error, shape, verdict, sentence
+                )
+            )
+    return out
+
+
+def squat_lines() -> list[str]:
+    """Return the page's section on the lab squat."""
+    table = squat_rows()
+    lines = [
+        "",
+        "## A gait lab's squat beside the lab's own inverse dynamics",
+        "",
+        "One squat ascent of OpenCap's lab validation (Uhlrich et al. 2023, subject 2: a man of",
+        f"{gait_lab.PATIENT.body_mass_kg:g} kg and {gait_lab.PATIENT.height_m:g} m; excerpt, source and",
+        "licence in tests/data/uhlrich2023_subject2_squat/), its OpenSim IK coordinates uploaded as",
+        "they are, no",
+        "chair. The lab's moments are OpenSim's Inverse Dynamics with the force plates on the scaled",
+        "Rajagopal 2016 model. Peaks are both legs' largest |moment| over the ascent; the shape is the",
+        "correlation of our moment with the lab's over the ascent. Table lengths are de Leva's",
+        "segments for the patient's height; measured lengths are the scaled model's shank and thigh.",
+        "Tolerances are issue 20's: with plates, ankle and knee within 15 % and the hip within 30 % on",
+        "table lengths (15 % on measured ones), shape r at least 0.9; kinematics only, knee and hip",
+        "within 30 %, the ankle labelled unreliable. tests/test_gait_lab_validation.py holds the same.",
+        "",
+        "| Estimate | Joint | Lab [N·m] | STS Torque [N·m] | Difference | Shape r | Meets |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for row in table:
+        lines.append(
+            f"| {row.case} | {row.joint} | {row.lab_nm:.1f} | {row.ours_nm:.1f} | {100 * row.error:+.1f} % "
+            f"| {row.shape:.3f} | {row.verdict} |"
+        )
+    lines += ["", "### Row by row", ""]
+    lines += [
+        f"{i}. **{row.case}, {row.joint}.** {100 * row.error:+.1f} %, shape r {row.shape:.3f}: {row.sentence}"
+        for i, row in enumerate(table, start=1)
+    ]
+    return lines
+
+
 def render() -> str:
     """Return the page's Markdown."""
     figs = [figures(request) for _, request in PATIENTS]
@@ -255,6 +349,7 @@ def render() -> str:
         f"{i}. **{row.quantity}.** {'Agrees' if row.agrees else 'Does not agree'}: {row.sentence}"
         for i, row in enumerate(table, start=1)
     ]
+    lines += squat_lines()
     lines += [
         "",
         "## Sources",
@@ -266,6 +361,9 @@ def render() -> str:
         "functional limitations. J Rehabil Res Dev 44(1):33-42.",
         "- Lau JCL, Mombaur K (2024) Can lower-limb exoskeletons support sit-to-stand motions in "
         "frail elderly without crutches? Front Neurorobot 18:1348029.",
+        "- Uhlrich SD, Falisse A, Kidziński Ł, et al. (2023) OpenCap: Human movement dynamics from "
+        "smartphone videos. PLOS Comput Biol 19(10):e1011462 (the lab data, as processed by "
+        "AddBiomechanics).",
         "",
     ]
     return "\n".join(lines)

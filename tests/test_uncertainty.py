@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import json
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -23,10 +22,11 @@ from estimator.joints import JOINTS
 from estimator.recorded import RecordedEstimate, estimate_recorded
 from estimator.recording import read_csv, read_mot
 from estimator.uncertainty import DRAWS
+from tests.gait_lab import ANKLE_X_M, ANKLE_Z_M, DATA
+from tests.gait_lab import PATIENT as LAB_PATIENT
 
 PATIENT = EstimateInput(75.0, 1.75, "male")
 NOISE_DEG = 0.1
-DATA = Path(__file__).parent / "data" / "uhlrich2023_subject2_squat"
 
 
 def _csv(model: Estimate, noise_deg: float) -> str:
@@ -71,8 +71,8 @@ def test_noise_widens_the_band_and_lifts_the_peaks(model: Estimate, noisy: Recor
 def test_with_plates_the_ankle_does_not_depend_on_the_angles() -> None:
     # The feet are massless: the bottom-up ankle moment is the measured floor moment about it.
     motion = read_mot((DATA / "squats1_ik.mot").read_text(), "male")
-    forces = read_forces((DATA / "squats1_grf.mot").read_text(), -0.2825, 0.0908)
-    result = estimate_recorded(EstimateInput(78.2, 1.96, "male"), motion, chair=False, forces=forces)
+    forces = read_forces((DATA / "squats1_grf.mot").read_text(), ANKLE_X_M, ANKLE_Z_M)
+    result = estimate_recorded(LAB_PATIENT, motion, chair=False, forces=forces)
     band = result.recorded.band
     assert band is not None
     assert band.high_nm[0] - band.low_nm[0] <= 1e-6 * result.joints["ankle"].peak_nm
