@@ -16,10 +16,11 @@ from estimator.export import to_mot
 from estimator.inputs import EstimateInput
 from estimator.joints import JOINTS
 from estimator.profile import posture_geometry
-from estimator.recorded import detect_seat_off, estimate_recorded, smooth
+from estimator.recorded import detect_seat_off, estimate_recorded
 from estimator.recording import Recording, read_csv, read_mot
 from estimator.scenario import Phase
 from estimator.simple_models import compare, single_pendulum, tip
+from estimator.smoothing import smooth
 from estimator.trajectory import Samples
 from tests.reference import body_links, posture_points
 
@@ -61,7 +62,6 @@ def test_clean_recording_gives_the_model_back(modelled: Estimate) -> None:
     assert max(_errors(unfiltered, modelled).values()) < 5e-4  # spline of a quintic: exact but for sampling
     filtered = estimate_recorded(JOINT_SPACE, recording, seat_off_time_s=0.7)  # default 4 Hz
     assert max(_errors(filtered, modelled).values()) < 5e-3
-    assert filtered.closed_form.max_relative_error < 1e-2  # the law holds for this motion too
 
 
 def test_clean_recording_of_the_balanced_rise(balanced: Estimate) -> None:

@@ -221,7 +221,9 @@ class JointOut(_Out):
     rms_moment_nm: float = Field(description="RMS over the loaded phases, both legs [N*m].")
     peak_speed_deg_s: float = Field(description="Largest |angular velocity| [deg/s].")
     peak_power_w: float = Field(description="Largest |moment x angular velocity| [W].")
-    closed_form_peak_moment_nm: float = Field(description="The closed-form law's value [N*m].")
+    closed_form_peak_moment_nm: float | None = Field(
+        description="The closed-form law's value; null for a recorded motion [N*m]."
+    )
     rated_peak_torque_nm: float = Field(
         description="peak * leg_share * assist_fraction * safety_factor [N*m]."
     )
@@ -422,13 +424,83 @@ class SimplerModelsOut(_Out):
     sip_difference_percent: float = Field(description="(SIP - three-link) / three-link [%].")
 
 
+class TopDownJointOut(_Out):
+    """One joint's kinematics-only moment, beside the bottom-up one the plates give."""
+
+    peak_moment_nm: float = Field(
+        description="Largest |moment| over phase 2 from the angles alone (top-down), both legs [N*m]."
+    )
+
+
+class TopDownOut(_Out):
+    """The kinematics-only (top-down) peaks of the three joints."""
+
+    ankle: TopDownJointOut = Field(description="The ankle, plantarflexor positive.")
+    knee: TopDownJointOut = Field(description="The knee, extensor positive.")
+    hip: TopDownJointOut = Field(description="The hip, extensor positive.")
+
+
+class ResidualOut(_Out):
+    """Measured minus implied floor wrench over phase 2, as OpenSim's residual reports."""
+
+    force_peak_n: float = Field(description="Largest |measured minus implied floor force| [N].")
+    force_rms_n: float = Field(description="RMS of |measured minus implied floor force| [N].")
+    ankle_moment_peak_nm: float = Field(
+        description="Largest |measured minus implied floor moment about the ankle| [N*m]."
+    )
+
+
+class BandJointOut(_Out):
+    """The spread of one joint's peak over noise draws like the recording's own."""
+
+    peak_low_nm: float = Field(
+        description="2.5th percentile of the peak |moment| over the draws, both legs [N*m]."
+    )
+    peak_high_nm: float = Field(description="97.5th percentile of the peak |moment| over the draws [N*m].")
+    angle_noise_deg: float = Field(
+        description="The joint angle's noise: RMS of raw minus low-passed recorded angle [deg]."
+    )
+
+
+class UncertaintyOut(_Out):
+    """Each peak's band: the angles' noise estimated from the file and replayed over many draws.
+
+    Peaks of noisy signals are biased upwards, so the band tends to sit above the true peak;
+    it is the spread of the estimate, not a confidence interval around the truth.
+    """
+
+    ankle: BandJointOut = Field(description="The ankle's peak.")
+    knee: BandJointOut = Field(description="The knee's peak.")
+    hip: BandJointOut = Field(description="The hip's peak.")
+    draws: int = Field(description="Noise draws, each processed as the recording was.")
+
+
 class RecordingOut(_Out):
     """How a recorded motion was processed."""
 
-    seat_off_time_s: float = Field(description="Seat-off, from the recording's start [s].")
+    seat_off_time_s: float | None = Field(
+        description="Seat-off on the file's own time axis; null for a rise without a chair [s]."
+    )
     seat_off_detected: bool = Field(description="True when detected (onset of knee extension).")
+    chair: bool = Field(description="False for a rise without a chair: all of it is phase 2.")
     cutoff_hz: float | None = Field(description="Low-pass cut-off; null when unfiltered [Hz].")
     duration_s: float = Field(description="Recorded rise [s].")
+    force_plates: bool = Field(
+        default=False,
+        description="True when force plates were given: joints then hold phase 2's bottom-up moments, "
+        "from the measured floor force, as OpenSim's Inverse Dynamics computes them.",
+    )
+    top_down: TopDownOut | None = Field(
+        default=None, description="With force plates: the kinematics-only peaks beside the bottom-up ones."
+    )
+    residual: ResidualOut | None = Field(
+        default=None, description="With force plates: measured minus implied floor wrench."
+    )
+    uncertainty: UncertaintyOut | None = Field(
+        default=None,
+        description="Each peak's 2.5-97.5 % band over noise draws; peaks of noisy signals are biased "
+        "upwards, so it tends to sit above the true peak.",
+    )
 
 
 class EstimateResponse(_Out):
@@ -436,7 +508,10 @@ class EstimateResponse(_Out):
 
     joints: Joints = Field(description="Per joint: needs and ratings.")
     model: ModelOut = Field(description="Segments, postures and timing the model assumed.")
-    closed_form: ClosedFormOut = Field(description="The closed-form law and its error here.")
+    closed_form: ClosedFormOut | None = Field(
+        description="The closed-form law and its error here; null for a recorded motion, which the "
+        "law does not describe."
+    )
     balance: BalanceOut = Field(description="Centre of pressure against the feet.")
     sensitivity: SensitivityOut = Field(description="How each peak changes with mass, height and segments.")
     cross_check: CrossCheckOut | None = Field(default=None, description="Pinocchio's verdict, if asked.")

@@ -25,6 +25,7 @@ from estimator.engine import CrossCheck
 from estimator.errors import InputError
 from estimator.estimate import Estimate, cross_check, estimate, estimate_many
 from estimator.export import export
+from estimator.forces import FloorWrench, read_forces
 from estimator.inputs import Angles, EstimateInput, FootValues, SegmentValues
 from estimator.joints import JOINTS
 from estimator.posture import Posture
@@ -34,6 +35,7 @@ from estimator.recorded import RecordedEstimate, estimate_recorded
 from estimator.recording import Recording, read_csv, read_mot
 from estimator.sensitivity import PARAMETERS
 from estimator.simple_models import compare as compare_simpler
+from estimator.uncertainty import PeakBand
 
 #: Words for the sign of each joint's peak (physics.md: positive is the first).
 DIRECTIONS = {
@@ -107,6 +109,7 @@ def _finite(x: float) -> float | None:
 
 def _joints(result: Estimate) -> Document:
     mass = result.request.body_mass_kg
+    recorded = isinstance(result, RecordedEstimate)  # no closed form for a recording
     out = {}
     for name in JOINTS:
         need, rated = result.joints[name], result.ratings[name]
@@ -122,7 +125,7 @@ def _joints(result: Estimate) -> Document:
             "rms_moment_nm": need.rms_nm,
             "peak_speed_deg_s": need.peak_speed_deg_s,
             "peak_power_w": need.peak_power_w,
-            "closed_form_peak_moment_nm": result.closed_form.peak_nm[name],
+            "closed_form_peak_moment_nm": None if recorded else result.closed_form.peak_nm[name],
             "rated_peak_torque_nm": rated.rated_peak_torque_nm,
             "rated_rms_torque_nm": rated.rated_rms_torque_nm,
             "rated_peak_power_w": rated.rated_peak_power_w,
@@ -248,18 +251,52 @@ def _simpler(result: Estimate) -> Document:
     }
 
 
+def _band(band: PeakBand | None) -> Document | None:
+    if band is None:
+        return None
+    out: Document = {
+        name: {
+            "peak_low_nm": float(band.low_nm[j]),
+            "peak_high_nm": float(band.high_nm[j]),
+            "angle_noise_deg": math.degrees(float(band.noise_rad[j])),
+        }
+        for j, name in enumerate(JOINTS)
+    }
+    out["draws"] = band.draws
+    return out
+
+
 def _recording(result: RecordedEstimate) -> Document:
     rise = result.recorded
+    plates = rise.plates
     return {
-        "seat_off_time_s": rise.seat_off_s - rise.motion.start_s,
+        "uncertainty": _band(rise.band),
+        "seat_off_time_s": rise.seat_off_s if rise.chair else None,
         "seat_off_detected": rise.seat_off_detected,
+        "chair": rise.chair,
         "cutoff_hz": rise.motion.cutoff_hz,
         "duration_s": rise.motion.end_s - rise.motion.start_s,
+        "force_plates": plates is not None,
+        "top_down": None
+        if plates is None
+        else {name: {"peak_moment_nm": float(plates.top_down_peak_nm[j])} for j, name in enumerate(JOINTS)},
+        "residual": None
+        if plates is None
+        else {
+            "force_peak_n": plates.residual_force_peak_n,
+            "force_rms_n": plates.residual_force_rms_n,
+            "ankle_moment_peak_nm": plates.residual_moment_peak_nm,
+        },
     }
 
 
 def page_recorded(
-    req: EstimateRequest, recording: Recording, seat_off_time_s: float | None, cutoff_hz: float
+    req: EstimateRequest,
+    recording: Recording,
+    seat_off_time_s: float | None,
+    cutoff_hz: float,
+    chair: bool = True,
+    forces: FloorWrench | None = None,
 ) -> tuple[PageResult, EstimateResponse]:
     """Return the result page's content for a recorded rise, and the modelled rise beside it.
 
@@ -267,26 +304,29 @@ def page_recorded(
     recording's phase durations, for the angle chart.
     """
     full = req.model_copy(update={"include_profile": True, "include_simpler_models": True})
-    result = estimate_recorded(to_domain(full), recording, seat_off_time_s, cutoff_hz)
-    law, r, sc = result.closed_form.law, result.request, result.scenario
+    result = estimate_recorded(to_domain(full), recording, seat_off_time_s, cutoff_hz, chair, forces)
+    sc = result.scenario
     recorded = PageResult(
         response=finish(full, result),
         profile=profile(result),
         postures=posture_geometry(result),
-        governing={
-            j: law.governing(j, r.body_mass_kg, r.height_m, sc.phase1_duration_s, sc.phase2_duration_s)
-            for j in JOINTS
-        },
+        governing={},  # no closed form for a recording
     )
     motion = full.motion.model_copy(
-        update={"phase1_duration_s": sc.phase1_duration_s, "phase2_duration_s": sc.phase2_duration_s}
+        update={
+            "phase1_duration_s": sc.phase1_duration_s or full.motion.phase1_duration_s,
+            "phase2_duration_s": sc.phase2_duration_s,
+        }
     )
     modelled = run(full.model_copy(update={"motion": motion, "cross_check": False}))
     return recorded, modelled
 
 
-def recording_from_upload(name: str, text: str) -> Recording:
+def recording_from_upload(name: str, text: str, sex: str = "male", side: str = "mean") -> Recording:
     """Return the recording in an uploaded CSV or OpenSim motion/storage file (by name, or its header).
+
+    ``sex`` places the trunk's segments of an OpenSim full-body motion, read right and left
+    averaged or on one ``side`` ("r", "l").
 
     Raises
     ------
@@ -294,11 +334,50 @@ def recording_from_upload(name: str, text: str) -> Recording:
         For a file the reader refuses, naming its line and column.
     """
     is_opensim = name.lower().endswith((".mot", ".sto")) or "endheader" in text[:4000].lower()
-    return read_mot(text) if is_opensim else read_csv(text)
+    return read_mot(text, sex, side) if is_opensim else read_csv(text)
+
+
+def forces_from_upload(
+    text: str | None, ankle_x_m: float | None, ankle_z_m: float | None, x_backward: bool = False
+) -> FloorWrench | None:
+    """Return the floor wrench of an uploaded forces file about the given ankle; None without one.
+
+    Raises
+    ------
+    estimator.errors.InputError
+        Naming ``ankle_x_m`` or ``ankle_z_m`` when the ankle is missing or not finite with a
+        forces file, ``forces`` when the ankle comes without one, and the forces part's
+        column for a file the reader refuses.
+    """
+    ankle = {"ankle_x_m": ankle_x_m, "ankle_z_m": ankle_z_m}
+    if text is None:
+        given = [name for name, value in ankle.items() if value is not None]
+        if given:
+            raise InputError(
+                "forces",
+                f"{' and '.join(given)} place the ankle in a forces file: upload it as the forces part",
+            )
+        return None
+    position = []
+    for name, value in ankle.items():
+        if value is None:
+            raise InputError(
+                name,
+                "the ankle joint centre's position in the forces file's frame is needed with force plates",
+            )
+        if not math.isfinite(value):
+            raise InputError(name, "must be a finite number")
+        position.append(value)
+    return read_forces(text, position[0], position[1], x_backward)
 
 
 def run_recorded(
-    req: EstimateRequest, recording: Recording, seat_off_time_s: float | None, cutoff_hz: float
+    req: EstimateRequest,
+    recording: Recording,
+    seat_off_time_s: float | None,
+    cutoff_hz: float,
+    chair: bool = True,
+    forces: FloorWrench | None = None,
 ) -> EstimateResponse:
     """Return the contract response for ``req``'s patient over a recorded motion.
 
@@ -307,7 +386,7 @@ def run_recorded(
     estimator.errors.InputError
         For an impossible patient or a recording the processing cannot carry.
     """
-    result = estimate_recorded(to_domain(req), recording, seat_off_time_s, cutoff_hz)
+    result = estimate_recorded(to_domain(req), recording, seat_off_time_s, cutoff_hz, chair, forces)
     return finish(req, result)
 
 
@@ -340,7 +419,7 @@ def document(req: EstimateRequest, result: Estimate, check: CrossCheck | None = 
     return {
         "joints": _joints(result),
         "model": _model(result),
-        "closed_form": _closed_form(result),
+        "closed_form": None if recorded else _closed_form(result),
         "sensitivity": _sensitivity(result),
         "balance": {
             "cop_min_m": _finite(b.cop_min_m),

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Final
+from typing import Annotated, Final, Literal
 
 from fastapi import APIRouter, Depends, File, Form, HTTPException, Request, Response, UploadFile
 
@@ -11,11 +11,19 @@ from app.api.responses import json_text, problem
 from app.api.uploads import json_part, text_file
 from app.contract.estimate import BatchItem, BatchRequest, BatchResponse, EstimateRequest, EstimateResponse
 from app.contract.problems import Problem, ProblemError, from_input_error, validated
-from app.service.estimate import finish, profile_of, recording_from_upload, run_many, run_recorded, to_domain
+from app.service.estimate import (
+    finish,
+    forces_from_upload,
+    profile_of,
+    recording_from_upload,
+    run_many,
+    run_recorded,
+    to_domain,
+)
 from app.service.files import attachment, peaks_csv, profile_csv
 from app.settings import Settings, app_settings
 from estimator.errors import InputError
-from estimator.recorded import DEFAULT_CUTOFF_HZ
+from estimator.smoothing import DEFAULT_CUTOFF_HZ
 
 #: Largest recording accepted. [bytes]
 MAX_RECORDING_BYTES: Final = 10_000_000
@@ -144,18 +152,52 @@ def estimate_recorded_route(
         UploadFile,
         File(
             description="CSV with time_s and ankle_dorsiflexion_deg, knee_flexion_deg, hip_flexion_deg "
-            "(or shank_tilt_deg, thigh_tilt_deg, hat_tilt_deg), or an OpenSim .mot/.sto with our "
-            "coordinate names."
+            "(or shank_tilt_deg, thigh_tilt_deg, hat_tilt_deg), or an OpenSim .mot/.sto: an IK "
+            "result of the full-body model (pelvis_tilt, hip_flexion_r/_l, knee_angle_r/_l, "
+            "lumbar_extension; arm_flex and elbow_flex where present) or our coordinate names."
         ),
     ],
     seat_off_time_s: Annotated[
-        float | None, Form(description="Seat-off from the recording's start [s]; else detected.")
+        float | None, Form(description="Seat-off on the file's own time axis [s]; else detected.")
     ] = None,
+    chair: Annotated[
+        bool, Form(description="false for a rise without a chair (a squat): all of it is phase 2.")
+    ] = True,
+    side: Annotated[
+        Literal["mean", "r", "l"],
+        Form(description="OpenSim motions: right and left averaged, or one side."),
+    ] = "mean",
     cutoff_hz: Annotated[
         float, Form(description="Low-pass cut-off [Hz]; 0 or less: no filter.", le=50.0)
     ] = DEFAULT_CUTOFF_HZ,
+    forces: Annotated[
+        UploadFile | None,
+        File(
+            description="Optional force plates: an OpenSim external-loads .mot (per plate <p>_vx, _vy, "
+            "_px, _py and the free moment; one or more plates, added) or a CSV with time_s, grf_x_n, "
+            "grf_z_n, cop_x_m. With them phase 2's moments are bottom-up from the measured floor "
+            "force; recording.top_down and recording.residual hold the kinematics-only peaks and the "
+            "measured minus implied floor wrench."
+        ),
+    ] = None,
+    ankle_x_m: Annotated[
+        float | None,
+        Form(description="With forces: the ankle joint centre's forward position in the forces' frame [m]."),
+    ] = None,
+    ankle_z_m: Annotated[
+        float | None,
+        Form(
+            description="With forces: the ankle joint centre's height in the forces' frame (OpenSim y) [m]."
+        ),
+    ] = None,
+    forces_x_backward: Annotated[
+        bool, Form(description="true when the forces' x points backward (the patient faces -x).")
+    ] = False,
 ) -> EstimateResponse:
     """Return the EstimateResponse for the recorded motion; bad files are refused with line numbers."""
     settings = json_part(EstimateRequest, request, "request")
-    recording = recording_from_upload(file.filename or "", text_file(file, MAX_RECORDING_BYTES))
-    return run_recorded(settings, recording, seat_off_time_s, cutoff_hz)
+    text = text_file(file, MAX_RECORDING_BYTES)
+    plates = None if forces is None else text_file(forces, MAX_RECORDING_BYTES, "forces")
+    wrench = forces_from_upload(plates, ankle_x_m, ankle_z_m, forces_x_backward)
+    recording = recording_from_upload(file.filename or "", text, settings.patient.sex, side)
+    return run_recorded(settings, recording, seat_off_time_s, cutoff_hz, chair, wrench)
