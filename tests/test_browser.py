@@ -333,3 +333,44 @@ def test_the_report_carries_patient_and_clinician_typed_on_screen_only(
     assert "Ref 4711" in text
     assert "Dr Ada Example" in text
     assert not [u for u in page.requests if "4711" in u or "Ada" in u]  # never sent
+
+
+SIZING_PAGES = (
+    "/motors",
+    "/recorded",
+    "/simulate",
+    "/motors?mass=75&height=175&sex=male",
+    "/recorded?mass=75&height=175&sex=male",
+    "/simulate?mass=75&height=175&sex=male",
+    "/population?mass_min=40&mass_max=140&height_min=150&height_max=200&pace=typical",
+    "/population?mass_min=40&mass_max=140&height_min=150&height_max=200&sex=male&pace=typical&cap_knee=60",
+    "/sweep?mass=75&height=175&sex=male",
+)
+
+
+@pytest.mark.parametrize("path", SIZING_PAGES)
+def test_the_sizing_pages_are_accessible_and_fit_390_px(browser: Any, server: str, path: str) -> None:
+    # Opened directly or from a result, refused or answered: axe finds nothing serious, and
+    # nothing is wider than a phone's screen.
+    context = browser.new_context(viewport={"width": 390, "height": 844})
+    page = context.new_page()
+    try:
+        page.goto(f"{server}{path}")
+        assert _serious(page) == []
+        assert _overflow(page) == []
+    finally:
+        context.close()
+
+
+def test_a_motor_checked_on_the_page_is_accessible(page: Any, server: str) -> None:
+    page.goto(f"{server}/motors")
+    page.fill("#mass", "75")
+    page.fill("#height", "175")
+    page.check("input[name=sex][value=male]")
+    for field, value in (("#m_name", "EC45"), ("#m_cont", "0.3"), ("#m_peak", "2.5"), ("#m_speed", "6000")):
+        page.fill(field, value)
+    page.fill("#m_ratio", "100")
+    page.click("button[type=submit]")
+    page.wait_for_selector("#motor-results")
+    assert page.locator("#motor-results td").count() == 3
+    assert _serious(page) == []
