@@ -225,7 +225,7 @@ def test_sizing_pages_refuse_in_the_products_words_and_the_pages_units() -> None
     motors = {
         "m_peak": ("0", "Enter the motor's peak torque from 0.0001 to 5000 N·m."),
         "m_eff": ("3", "Enter the motor's gear efficiency from 5 to 100 %."),
-        "m_cont": ("3", "Enter a continuous torque no larger than the peak torque."),
+        "m_cont": ("3", "Enter a peak torque no smaller than the continuous torque."),
     }
     for field, (typed, message) in motors.items():
         page = client.post(f"/motors?{QUERY}", data={**MOTOR_FORM, field: typed})

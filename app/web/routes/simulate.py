@@ -20,8 +20,7 @@ from pydantic import ValidationError
 from app.contract.simulate import MotorsIn, SimulateRequest
 from app.contract.words import model_schema, page_message
 from app.service.simulate import rated_motors, run_simulation
-from app.service.sizing import gear_efficiency
-from app.web import charts, forms
+from app.web import charts, forms, motor_fields
 from app.web.templating import TEMPLATES
 from estimator import __version__
 from estimator.errors import InputError
@@ -29,16 +28,12 @@ from estimator.joints import JOINTS
 
 router = APIRouter(include_in_schema=False)
 
-#: Each motor field: form suffix, contract field, label, unit.
-MOTOR_FIELDS: Final = (
-    ("cont", "continuous_torque_nm", "Continuous torque", "N·m"),
-    ("peak", "peak_torque_nm", "Peak torque", "N·m"),
-    ("speed", "max_speed_rpm", "No-load speed", "rpm"),
-    ("ratio", "gear_ratio", "Gear ratio", ":1"),
-    ("eff", "gear_efficiency", "Gear efficiency", "%"),
-    ("inertia", "rotor_inertia_kg_m2", "Rotor inertia", "kg·m²"),
-    ("power", "max_power_w", "Power limit (optional)", "W"),
-)
+#: The controller's fields and how messages name them.
+CONTROL_NOUNS: Final = {
+    "bandwidth": "the bandwidth",
+    "damping": "the damping ratio",
+    "rate": "the sample rate",
+}
 CONTROL_DEFAULTS: Final = {"controller": "computed_torque", "bandwidth": "4", "damping": "1", "rate": "1000"}
 #: Points per chart curve at most.
 CHART_POINTS: Final = 500
@@ -54,20 +49,13 @@ def _request(values: dict[str, str], estimate_request: Any, errors: dict[str, st
     """Return the simulation the form describes, or None with ``errors`` filled."""
     motors: dict[str, dict[str, Any]] = {}
     for joint in JOINTS:
-        motor: dict[str, Any] = {"name": f"{joint} motor"}
-        for suffix, key, label, _ in MOTOR_FIELDS:
-            noun = f"the {joint} motor's {label.lower().removesuffix(' (optional)')}"
-            x = forms.page_number(values.get(f"{joint}_{suffix}", ""), noun, f"{joint}_{suffix}", errors)
-            if x is not None:
-                motor[key] = gear_efficiency(x) if suffix == "eff" else x
-        motors[joint] = motor
+        motors[joint] = {
+            "name": f"{joint} motor",
+            **motor_fields.read(values, f"{joint}_", f"the {joint} motor's", errors),
+        }
     control = {
         name: forms.page_number(values.get(name, ""), noun, name, errors)
-        for name, noun in (
-            ("bandwidth", "the bandwidth"),
-            ("damping", "the damping ratio"),
-            ("rate", "the sample rate"),
-        )
+        for name, noun in CONTROL_NOUNS.items()
     }
     if errors:
         return None
@@ -82,26 +70,20 @@ def _request(values: dict[str, str], estimate_request: Any, errors: dict[str, st
         **({"sample_rate_hz": control["rate"]} if control["rate"] is not None else {}),
         "include_profile": True,
     }
-    fields = {key: (suffix, label, unit) for suffix, key, label, unit in MOTOR_FIELDS}
     where = {"bandwidth_hz": "bandwidth", "damping_ratio": "damping", "sample_rate_hz": "rate"}
-    nouns = {"bandwidth": "the bandwidth", "damping": "the damping ratio", "rate": "the sample rate"}
     try:
         return SimulateRequest.model_validate(body)
     except ValidationError as exc:
         schema = model_schema(SimulateRequest)
         for err in exc.errors(include_url=False, include_input=False):
             loc = [str(p) for p in err["loc"]]
-            if loc[:1] == ["motors"] and len(loc) == 2:  # the one check of the whole motor
-                message = "Enter a peak torque no smaller than the continuous torque."
-                errors.setdefault(f"{loc[1]}_peak", message)
-            elif loc[:1] == ["motors"] and len(loc) > 2:
-                suffix, label, unit = fields.get(loc[2], fields["peak_torque_nm"])
-                noun = f"the {loc[1]} motor's {label.lower().removesuffix(' (optional)')}"
-                scale = 0.01 if suffix == "eff" else 1.0  # the page takes per cent
-                errors.setdefault(f"{loc[1]}_{suffix}", page_message(err, schema, noun, scale, unit))
+            if loc[:1] == ["motors"] and len(loc) >= 2:
+                owner = f"the {loc[1]} motor's"
+                name, message = motor_fields.refusal(err, schema, loc[2:], f"{loc[1]}_", owner)
             else:
                 name = where.get(loc[-1], "rate")
-                errors.setdefault(name, page_message(err, schema, nouns[name]))
+                message = page_message(err, schema, CONTROL_NOUNS[name])
+            errors.setdefault(name, message)
         return None
 
 
@@ -122,7 +104,7 @@ def simulate_page(request: Request) -> Response:
         "version": __version__,
         "today": datetime.now(UTC).date().isoformat(),
         "query": request.url.query,
-        "motor_fields": MOTOR_FIELDS,
+        "motor_fields": motor_fields.MOTOR_FIELDS,
         "result": None,
         "patient_hidden": [
             (k, v) for k, v in patient_form.values.items() if v and k != "submitted" and k in query
@@ -141,7 +123,7 @@ def simulate_page(request: Request) -> Response:
         errors["patient"] = exc.message
     for joint in JOINTS:
         motor = getattr(rated, joint) if rated is not None else None
-        for suffix, key, _, _ in MOTOR_FIELDS:
+        for suffix, key, _, _ in motor_fields.MOTOR_FIELDS:
             name = f"{joint}_{suffix}"
             values[name] = (
                 query.get(name, "").strip() if "run" in query else _shown(key, getattr(motor, key, None))

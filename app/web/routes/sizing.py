@@ -25,13 +25,12 @@ from app.contract.sizing import (
 from app.contract.words import model_schema, page_message
 from app.service.sizing import (
     MOTOR_CSV_FORMAT,
-    gear_efficiency,
     motor_check,
     motors_from_csv,
     population,
     sweep,
 )
-from app.web import charts, forms, patient
+from app.web import charts, forms, motor_fields, patient
 from app.web.templating import TEMPLATES
 from estimator import __version__
 from estimator.errors import InputError
@@ -42,15 +41,10 @@ router = APIRouter(include_in_schema=False)
 MASS_SPAN: Final = (0.6, 1.4)
 HEIGHT_SPAN: Final = (0.85, 1.15)
 POPULATION_DEFAULTS: Final = {"mass_min": "40", "mass_max": "140", "height_min": "150", "height_max": "200"}
+#: The candidate's fields on the page: its name, then a motor's (:mod:`app.web.motor_fields`).
 MOTOR_FIELDS: Final = (
     ("m_name", "name", "Motor name", ""),
-    ("m_cont", "continuous_torque_nm", "Continuous torque", "N·m"),
-    ("m_peak", "peak_torque_nm", "Peak torque", "N·m"),
-    ("m_speed", "max_speed_rpm", "Top speed", "rpm"),
-    ("m_ratio", "gear_ratio", "Gear ratio", ":1"),
-    ("m_eff", "gear_efficiency", "Gear efficiency", "%"),
-    ("m_inertia", "rotor_inertia_kg_m2", "Rotor inertia", "kg·m²"),
-    ("m_power", "max_power_w", "Power limit", "W"),
+    *((f"m_{suffix}", key, label, unit) for suffix, key, label, unit in motor_fields.MOTOR_FIELDS),
 )
 #: How messages name the population form's fields.
 POPULATION_NOUNS: Final = {
@@ -247,24 +241,17 @@ def population_page(request: Request) -> Response:
 def _motor_form(values: dict[str, str], errors: dict[str, str]) -> MotorIn | None:
     if not values.get("m_peak"):
         return None
-    body: dict[str, Any] = {"name": values.get("m_name") or "candidate"}
-    for field, key, label, _ in MOTOR_FIELDS[1:]:
-        x = forms.page_number(values.get(field, ""), "the motor's " + label.lower(), field, errors)
-        if x is not None:
-            body[key] = gear_efficiency(x) if field == "m_eff" else x
+    body: dict[str, Any] = {
+        "name": values.get("m_name") or "candidate",
+        **motor_fields.read(values, "m_", "the motor's", errors),
+    }
     if errors:
         return None
     try:
         return MotorIn.model_validate(body)
     except ValidationError as exc:
-        fields = {key: (field, label, unit) for field, key, label, unit in MOTOR_FIELDS}
         for err in exc.errors(include_url=False, include_input=False):
-            if not err["loc"]:  # the one check of the whole motor
-                errors.setdefault("m_cont", "Enter a continuous torque no larger than the peak torque.")
-                continue
-            field, label, unit = fields.get(str(err["loc"][0]), fields["continuous_torque_nm"])
-            scale = 0.01 if field == "m_eff" else 1.0  # the page takes per cent
-            message = page_message(err, model_schema(MotorIn), "the motor's " + label.lower(), scale, unit)
+            field, message = motor_fields.refusal(err, model_schema(MotorIn), err["loc"], "m_", "the motor's")
             errors.setdefault(field, message)
         return None
 
