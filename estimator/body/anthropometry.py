@@ -93,54 +93,37 @@ def contract_name(segment: str, name: str) -> str:
 
 @dataclass(frozen=True)
 class Segment:
-    """One link's inertial properties, per leg for shank and thigh.
+    """One link's inertial properties, per leg for shank and thigh."""
 
-    Attributes
-    ----------
-    mass_kg : float
-        Mass. [kg]
-    length_m : float
-        Joint-to-joint length (HAT: hip to vertex). [m]
-    com_m : float
-        Centre of mass from the joint named in :data:`COM_REFERENCE`. [m]
-    inertia_kg_m2 : float
-        Moment of inertia about the centre of mass, sagittal axis. [kg*m^2]
-    """
-
+    #: Mass. [kg]
     mass_kg: float
+    #: Joint-to-joint length (HAT: hip to vertex). [m]
     length_m: float
+    #: Centre of mass from the joint named in :data:`COM_REFERENCE`. [m]
     com_m: float
+    #: Moment of inertia about the centre of mass, sagittal axis. [kg*m^2]
     inertia_kg_m2: float
 
 
 @dataclass(frozen=True)
 class Foot:
-    """The foot, fixed to the floor and massless in the dynamics.
+    """The foot, fixed to the floor and massless in the dynamics."""
 
-    Attributes
-    ----------
-    mass_kg : float
-        Mass of one foot; only in the mass budget. [kg]
-    length_m : float
-        Heel to toe tip. [m]
-    ankle_height_m : float
-        Ankle joint centre over the floor. [m]
-    heel_m, toe_m : float
-        Heel and toe tip along x, relative to the ankle (heel negative). [m]
-    device_mass_kg : float
-        A worn device's feet parts, every leg's together: on the floor, in no joint moment,
-        in the floor's force and the centre of pressure (docs/design/device.md, "Feet parts
-        and balance"). [kg]
-    device_com_x_m : float
-        Their mass-weighted centre along x ahead of the ankle; 0 when they weigh nothing. [m]
-    """
-
+    #: Mass of one foot; only in the mass budget. [kg]
     mass_kg: float
+    #: Heel to toe tip. [m]
     length_m: float
+    #: Ankle joint centre over the floor. [m]
     ankle_height_m: float
+    #: Heel along x, relative to the ankle (negative). [m]
     heel_m: float
+    #: Toe tip along x, relative to the ankle. [m]
     toe_m: float
+    #: A worn device's feet parts, every leg's together: on the floor, in no joint moment, in
+    #: the floor's force and the centre of pressure (docs/design/device.md, "Feet parts and
+    #: balance"). [kg]
     device_mass_kg: float = 0.0
+    #: Their mass-weighted centre along x ahead of the ankle; 0 when they weigh nothing. [m]
     device_com_x_m: float = 0.0
 
     @property
@@ -294,32 +277,22 @@ def _winter_2009_either_sex(body_mass_kg: float, height_m: float, sex: str) -> B
 
 @dataclass(frozen=True)
 class AnthropometricTable:
-    """One segment table: the formula that builds a body, and the words that name it.
+    """One segment table: the formula that builds a body, and the words that name it."""
 
-    Attributes
-    ----------
-    name : str
-        Its key in :data:`ANTHROPOMETRIC_TABLES`, the contract's ``patient.anthropometry``.
-    source : str
-        Where its numbers come from (author, year, table).
-    build : callable (body_mass_kg [kg], height_m [m], sex) -> Body
-        The table's own formula; refuses an unknown sex.
-    summary : str
-        How the contract's description of ``anthropometry`` names it.
-    label : str
-        The calculator's choice and the report's "Segment table".
-    short_label : str
-        The population page's choice.
-    caution : mapping of str to str
-        What an estimate with this table warns, per sex; a sex not named is not warned.
-    """
-
+    #: Its key in :data:`ANTHROPOMETRIC_TABLES`, the contract's ``patient.anthropometry``.
     name: str
+    #: Where its numbers come from (author, year, table).
     source: str
+    #: The table's own formula, (body_mass_kg [kg], height_m [m], sex) -> Body; refuses an
+    #: unknown sex.
     build: Callable[[float, float, str], Body]
+    #: How the contract's description of ``anthropometry`` names it.
     summary: str
+    #: The calculator's choice and the report's "Segment table".
     label: str
+    #: The population page's choice.
     short_label: str
+    #: What an estimate with this table warns, per sex; a sex not named is not warned.
     caution: Mapping[str, str]
 
 

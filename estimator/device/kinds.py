@@ -36,42 +36,27 @@ LEG_COUNT: Final[Mapping[str, int]] = {"both": 2, "one": 1}
 
 @dataclass(frozen=True)
 class Replacement:
-    """What a prosthesis takes the place of on its leg.
+    """What a prosthesis takes the place of on its leg."""
 
-    Attributes
-    ----------
-    replaces : tuple of str
-        The biological segments of that leg it replaces, bottom last ("shank", "foot").
-    residual : str
-        The biological segment just above it, the one a residual limb shortens.
-    summary : str
-        What such a prosthesis is, in a clinician's words.
-    """
-
+    #: The biological segments of that leg it replaces, bottom last ("shank", "foot").
     replaces: tuple[str, ...]
+    #: The biological segment just above it, the one a residual limb shortens.
     residual: str
+    #: What such a prosthesis is, in a clinician's words.
     summary: str
 
 
 @dataclass(frozen=True)
 class DeviceKind:
-    """One kind of device: where it is worn and what it may replace.
+    """One kind of device: where it is worn and what it may replace."""
 
-    Attributes
-    ----------
-    name : str
-        The contract's name (``device.kind``).
-    legs : tuple of str
-        The leg counts it can be worn on, its default first.
-    replacements : tuple of Replacement
-        The sets of biological segments it may replace; empty when it replaces nothing.
-    summary : str
-        What the kind is, in a clinician's words.
-    """
-
+    #: The contract's name (``device.kind``).
     name: str
+    #: The leg counts it can be worn on, its default first.
     legs: tuple[str, ...]
+    #: The sets of biological segments it may replace; empty when it replaces nothing.
     replacements: tuple[Replacement, ...]
+    #: What the kind is, in a clinician's words.
     summary: str
 
     @property

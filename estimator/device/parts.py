@@ -36,51 +36,24 @@ NAME_MAX_CHARS: Final = 80
 
 @dataclass(frozen=True)
 class DevicePart:
-    """One part of a device, a rigid body on one segment.
+    """One part of a device, a rigid body on one segment."""
 
-    Attributes
-    ----------
-    segment : str
-        "shank", "thigh", "hat" or "foot".
-    mass_kg : float
-        Mass, per leg it is worn on for shank, thigh and foot parts. [kg]
-    com_from_joint_m : float or None
-        Centre of mass along the segment from the joint in :data:`PART_REFERENCE` (foot: x
-        ahead of the ankle, negative toward the heel); None puts it at the middle of the
-        patient's segment (foot: halfway between heel and toe). [m]
-    inertia_kg_m2 : float or None
-        Moment of inertia about its own centre of mass, sagittal axis; None for a point
-        mass. [kg*m^2]
-    """
-
+    #: "shank", "thigh", "hat" or "foot".
     segment: str
+    #: Mass, per leg it is worn on for shank, thigh and foot parts. [kg]
     mass_kg: float
+    #: Centre of mass along the segment from the joint in :data:`PART_REFERENCE` (foot: x ahead
+    #: of the ankle, negative toward the heel); None puts it at the middle of the patient's
+    #: segment (foot: halfway between heel and toe). [m]
     com_from_joint_m: float | None = None
+    #: Moment of inertia about its own centre of mass, sagittal axis; None for a point
+    #: mass. [kg*m^2]
     inertia_kg_m2: float | None = None
 
 
 @dataclass(frozen=True, kw_only=True)
 class Device:
     """A device the patient wears (contract ``device``), checked on creation.
-
-    Attributes
-    ----------
-    kind : str
-        A name in :data:`estimator.device.kinds.KINDS`.
-    legs : str or None
-        "both" or "one"; None takes the kind's default (exoskeleton "both", prosthesis "one").
-    parts : tuple of DevicePart
-        What the device adds.
-    replaces : tuple of str
-        Prosthesis only: the biological segments of its leg it replaces, ("foot",) or
-        ("shank", "foot").
-    residual_length_fraction : float or None
-        Prosthesis only: the share of the residual segment's length that remains, from its
-        upper joint (0 < f <= 1; thigh from the hip after a transfemoral amputation, shank
-        from the knee after a transtibial one); None keeps the whole segment
-        (docs/design/device.md, "Residual limb").
-    name : str or None
-        The device's name, up to 80 characters.
 
     Raises
     ------
@@ -90,11 +63,21 @@ class Device:
         without a prosthesis, an unknown segment, a negative or non-finite mass or inertia.
     """
 
+    #: A name in :data:`estimator.device.kinds.KINDS`.
     kind: str
+    #: "both" or "one"; None takes the kind's default (exoskeleton "both", prosthesis "one").
     legs: str | None = None
+    #: What the device adds.
     parts: tuple[DevicePart, ...] = ()
+    #: Prosthesis only: the biological segments of its leg it replaces, ("foot",) or ("shank",
+    #: "foot").
     replaces: tuple[str, ...] = ()
+    #: Prosthesis only: the share of the residual segment's length that remains, from its upper
+    #: joint (0 < f <= 1; thigh from the hip after a transfemoral amputation, shank from the
+    #: knee after a transtibial one); None keeps the whole segment (docs/design/device.md,
+    #: "Residual limb").
     residual_length_fraction: float | None = None
+    #: The device's name, up to 80 characters.
     name: str | None = None
 
     def __post_init__(self) -> None:

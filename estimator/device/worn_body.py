@@ -63,39 +63,27 @@ from estimator.errors import InputError
 
 @dataclass(frozen=True)
 class WornBody:
-    """The patient with the device on: the links the dynamics run on, and the feet parts.
+    """The patient with the device on: the links the dynamics run on, and the feet parts."""
 
-    Attributes
-    ----------
-    body : Body
-        Per-leg equivalent of the combined links: each leg segment is half its lumped link
-        (``Chain.from_body(body)`` is the combined chain); ``foot`` is the patient's, with
-        the feet parts' mass and centre in ``device_mass_kg`` and ``device_com_x_m``.
-    patient : Body
-        The patient's own body, as resolved without the device.
-    device : Device
-        The device worn.
-    feet_mass_kg : float
-        Mass of the device's feet parts, every leg's; on the floor, in no joint moment. [kg]
-    feet_com_x_m : float
-        Their mass-weighted centre along x ahead of the ankle; 0 when they weigh nothing. [m]
-    total_mass_kg : float
-        The whole device's mass. [kg]
-    moving_mass_kg : float
-        What the device puts on shank, thigh and HAT. [kg]
-    removed_mass_kg : float
-        Link mass a prosthesis takes away: the replaced shank and the part of the residual
-        segment the amputation took (the biological foot is massless in the dynamics and
-        not counted). [kg]
-    """
-
+    #: Per-leg equivalent of the combined links: each leg segment is half its lumped link
+    #: (``Chain.from_body(body)`` is the combined chain); ``foot`` is the patient's, with the
+    #: feet parts' mass and centre in ``device_mass_kg`` and ``device_com_x_m``.
     body: Body
+    #: The patient's own body, as resolved without the device.
     patient: Body
+    #: The device worn.
     device: Device
+    #: Mass of the device's feet parts, every leg's; on the floor, in no joint moment. [kg]
     feet_mass_kg: float
+    #: Their mass-weighted centre along x ahead of the ankle; 0 when they weigh nothing. [m]
     feet_com_x_m: float
+    #: The whole device's mass. [kg]
     total_mass_kg: float
+    #: What the device puts on shank, thigh and HAT. [kg]
     moving_mass_kg: float
+    #: Link mass a prosthesis takes away: the replaced shank and the part of the residual
+    #: segment the amputation took (the biological foot is massless in the dynamics and not
+    #: counted). [kg]
     removed_mass_kg: float
 
 

@@ -84,34 +84,26 @@ def foot_centre_of_pressure(
 
 @dataclass(frozen=True)
 class Balance:
-    """The centre of pressure of phase 2 against the base of support.
+    """The centre of pressure of phase 2 against the base of support."""
 
-    Attributes
-    ----------
-    cop_min_m, cop_max_m : float
-        Its extremes (NaN if the floor must pull everywhere). [m]
-    heel_m, toe_m : float
-        Base of support relative to the ankle. [m]
-    within_support : bool
-        True when the floor pushes throughout and the CoP stays between heel and toe.
-    floor_pulls : bool
-        True when the motion needs the floor to pull the feet down at some instant.
-    fastest_balanced_phase2_duration_s : float or None
-        The shortest phase 2 of this motion and patient that keeps the CoP on the feet;
-        None when no duration does, or for a recorded rise. [s]
-    slowest_balanced_phase2_duration_s : float or None
-        The longest such phase 2, when slower rises leave the feet too (rare: a base of
-        support that excludes the still postures' centre of mass never admits any); None
-        when every slower rise is balanced. [s]
-    """
-
+    #: Its rear extreme (NaN if the floor must pull everywhere). [m]
     cop_min_m: float
+    #: Its front extreme (NaN if the floor must pull everywhere). [m]
     cop_max_m: float
+    #: Base of support relative to the ankle: its heel end. [m]
     heel_m: float
+    #: Base of support relative to the ankle: its toe end. [m]
     toe_m: float
+    #: True when the floor pushes throughout and the CoP stays between heel and toe.
     within_support: bool
+    #: True when the motion needs the floor to pull the feet down at some instant.
     floor_pulls: bool
+    #: The shortest phase 2 of this motion and patient that keeps the CoP on the feet; None when
+    #: no duration does, or for a recorded rise. [s]
     fastest_balanced_phase2_duration_s: float | None = None
+    #: The longest such phase 2, when slower rises leave the feet too (rare: a base of support
+    #: that excludes the still postures' centre of mass never admits any); None when every
+    #: slower rise is balanced. [s]
     slowest_balanced_phase2_duration_s: float | None = None
 
 
@@ -171,20 +163,14 @@ def cop_on_lines(
 
 @dataclass(frozen=True, eq=False)
 class CopSearch:
-    """A phase-2 centre of pressure's lines, arranged once for :meth:`extremes`; by identity.
+    """A phase-2 centre of pressure's lines, arranged once for :meth:`extremes`; by identity."""
 
-    Attributes
-    ----------
-    lines : tuple of ndarray (n,)
-        c, d, e with x_cop / H = (c + L d) / (floor_mass + L e) (:func:`cop_on_lines`).
-    floor_mass : float
-        The mass the floor carries at rest per kg of body mass. [-]
-    stride : int
-        The coarse search reads every ``stride``-th instant.
-    """
-
+    #: c, d, e with x_cop / H = (c + L d) / (floor_mass + L e) (:func:`cop_on_lines`); tuple of
+    #: ndarray (n,).
     lines: tuple[FloatArray, FloatArray, FloatArray]
+    #: The mass the floor carries at rest per kg of body mass. [-]
     floor_mass: float
+    #: The coarse search reads every ``stride``-th instant.
     stride: int
 
     @cached_property

@@ -52,23 +52,15 @@ JOINT_TO_TILT: Final = np.array([[1.0, 0.0, 0.0], [1.0, -1.0, 0.0], [1.0, -1.0, 
 
 @dataclass(frozen=True)
 class Chain:
-    """Lumped link parameters of the three-link chain (both legs together).
+    """Lumped link parameters of the three-link chain (both legs together)."""
 
-    Attributes
-    ----------
-    mass : ndarray (..., 3)
-        Link masses: two shanks, two thighs, HAT. [kg]
-    length : ndarray (..., 3)
-        Joint-to-joint lengths; only shank and thigh enter the dynamics. [m]
-    com : ndarray (..., 3)
-        Centre of mass from the link's lower joint (ankle, knee, hip). [m]
-    inertia : ndarray (..., 3)
-        Moment of inertia about the centre of mass, sagittal axis. [kg*m^2]
-    """
-
+    #: Link masses: two shanks, two thighs, HAT; ndarray (..., 3). [kg]
     mass: FloatArray
+    #: Joint-to-joint lengths; only shank and thigh enter the dynamics; ndarray (..., 3). [m]
     length: FloatArray
+    #: Centre of mass from the link's lower joint (ankle, knee, hip); ndarray (..., 3). [m]
     com: FloatArray
+    #: Moment of inertia about the centre of mass, sagittal axis; ndarray (..., 3). [kg*m^2]
     inertia: FloatArray
 
     @classmethod

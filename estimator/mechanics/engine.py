@@ -101,23 +101,15 @@ def require() -> Any:
 
 @dataclass(frozen=True)
 class LinkValues:
-    """One lumped link as the engine sees it (both legs for shank and thigh).
+    """One lumped link as the engine sees it (both legs for shank and thigh)."""
 
-    Attributes
-    ----------
-    mass_kg : float
-        [kg]
-    length_m : float
-        Lower joint to upper joint. [m]
-    com_from_lower_m : float
-        Centre of mass from the lower joint. [m]
-    inertia_kg_m2 : float
-        About the centre of mass, sagittal axis. [kg*m^2]
-    """
-
+    #: Mass. [kg]
     mass_kg: float
+    #: Lower joint to upper joint. [m]
     length_m: float
+    #: Centre of mass from the lower joint. [m]
     com_from_lower_m: float
+    #: About the centre of mass, sagittal axis. [kg*m^2]
     inertia_kg_m2: float
 
 
@@ -133,34 +125,23 @@ def links(body: Body) -> tuple[LinkValues, LinkValues, LinkValues]:
 
 @dataclass(frozen=True)
 class RigidBody:
-    """One rigid body on a link of the worn model, as one leg (or the HAT) carries it.
+    """One rigid body on a link of the worn model, as one leg (or the HAT) carries it."""
 
-    Attributes
-    ----------
-    name : str
-        "shank", "thigh" or "hat" for the patient's own segment; "residual_thigh" or
-        "residual_shank" for a residual limb; "device_<segment>_<k>" for the k-th device part
-        on that segment (from 1).
-    link : int
-        The link it rides on: 0 shank, 1 thigh, 2 HAT (:data:`LINK_NAMES`).
-    mass_kg : float
-        One leg's (or the HAT's). [kg]
-    com_from_lower_m : float
-        Its centre of mass from the link's lower joint. [m]
-    inertia_kg_m2 : float
-        About its own centre of mass, sagittal axis. [kg*m^2]
-    count : int
-        How many the lumped chain carries: one per leg it is on, a HAT body once.
-    part : int or None
-        The device part's index in ``device.parts``; None for the patient's own segments.
-    """
-
+    #: "shank", "thigh" or "hat" for the patient's own segment; "residual_thigh" or
+    #: "residual_shank" for a residual limb; "device_<segment>_<k>" for the k-th device part on
+    #: that segment (from 1).
     name: str
+    #: The link it rides on: 0 shank, 1 thigh, 2 HAT (:data:`LINK_NAMES`).
     link: int
+    #: One leg's (or the HAT's). [kg]
     mass_kg: float
+    #: Its centre of mass from the link's lower joint. [m]
     com_from_lower_m: float
+    #: About its own centre of mass, sagittal axis. [kg*m^2]
     inertia_kg_m2: float
+    #: How many the lumped chain carries: one per leg it is on, a HAT body once.
     count: int
+    #: The device part's index in ``device.parts``; None for the patient's own segments.
     part: int | None = None
 
 
@@ -310,27 +291,19 @@ def mass_matrix(model: Any, q: FloatArray) -> FloatArray:
 
 @dataclass(frozen=True)
 class CrossCheck:
-    """How far the engine's moments are from ours over every sample and joint.
+    """How far the engine's moments are from ours over every sample and joint."""
 
-    Attributes
-    ----------
-    engine, version : str
-        The engine that ran.
-    max_abs_difference_nm : float
-        Largest |ours - engine| over all samples and joints. [N*m]
-    max_relative_difference : float
-        Largest, over joints, of that joint's largest difference over its largest |moment|.
-    samples : int
-        Instants compared.
-    agrees : bool
-        True when ``max_abs_difference_nm`` is within :data:`AGREEMENT_NM`.
-    """
-
+    #: The engine that ran.
     engine: str
+    #: The version of the engine that ran.
     version: str
+    #: Largest |ours - engine| over all samples and joints. [N*m]
     max_abs_difference_nm: float
+    #: Largest, over joints, of that joint's largest difference over its largest |moment|.
     max_relative_difference: float
+    #: Instants compared.
     samples: int
+    #: True when ``max_abs_difference_nm`` is within :data:`AGREEMENT_NM`.
     agrees: bool
 
 

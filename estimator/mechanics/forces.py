@@ -32,21 +32,14 @@ from estimator.mechanics.dynamics import Chain, FloatArray, floor_force, joint_p
 
 @dataclass(frozen=True)
 class FloorWrench:
-    """The measured floor force on both feet and its moment about the ankle.
+    """The measured floor force on both feet and its moment about the ankle."""
 
-    Attributes
-    ----------
-    time_s : ndarray (n,)
-        On the file's own time axis. [s]
-    force_n : ndarray (n, 2)
-        Forward and upward force of the floor, all plates. [N]
-    ankle_moment_nm : ndarray (n,)
-        Its moment about the ankle joint centre, counter-clockwise seen with x forward and
-        z up (the plantarflexor moment the feet need). [N*m]
-    """
-
+    #: On the file's own time axis; ndarray (n,). [s]
     time_s: FloatArray
+    #: Forward and upward force of the floor, all plates; ndarray (n, 2). [N]
     force_n: FloatArray
+    #: Its moment about the ankle joint centre, counter-clockwise seen with x forward and z up
+    #: (the plantarflexor moment the feet need); ndarray (n,). [N*m]
     ankle_moment_nm: FloatArray
 
 

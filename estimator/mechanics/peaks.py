@@ -125,44 +125,31 @@ def upper_envelope(a: FloatArray, b: FloatArray) -> tuple[IndexArray, FloatArray
 
 @dataclass(frozen=True)
 class _Envelopes:
-    """A :class:`LineFamilies`' envelopes: per block, the lines leading between breaks.
+    """A :class:`LineFamilies`' envelopes: per block, the lines leading between breaks."""
 
-    Attributes
-    ----------
-    breaks : list of ndarray (m_g,)
-        Each block's sorted breaks, of all its envelopes.
-    offsets : ndarray (blocks,)
-        Where each block's stretches start in the tables below: block g's m_g + 1
-        stretches between its breaks follow the block before's.
-    line : ndarray (sum of m_g + 1, 2w)
-        Per stretch, the grid index of the line leading each envelope of its block:
-        column c's envelope is 2c, that of its negatives 2c + 1.
-    lines : ndarray (sum of m_g + 1, 2w, 2)
-        That line's value at lambda = 0 and its slope (last axis), of the signal itself
-        (not negated): one gather reads both.
-    """
-
+    #: Each block's sorted breaks, of all its envelopes; list of ndarray (m_g,).
     breaks: list[FloatArray]
+    #: Where each block's stretches start in the tables below: block g's m_g + 1 stretches
+    #: between its breaks follow the block before's; ndarray (blocks,).
     offsets: IndexArray
+    #: Per stretch, the grid index of the line leading each envelope of its block: column c's
+    #: envelope is 2c, that of its negatives 2c + 1; ndarray (sum of m_g + 1, 2w).
     line: IndexArray
+    #: That line's value at lambda = 0 and its slope (last axis), of the signal itself (not
+    #: negated): one gather reads both; ndarray (sum of m_g + 1, 2w, 2).
     lines: FloatArray
 
 
 @dataclass(frozen=True, eq=False)
 class LineFamilies:
-    """Signals a_k(s) + lambda b_k(s) on one grid of instants, in blocks sharing a lambda; by identity.
+    """Signals a_k(s) + lambda b_k(s) on one grid of instants, in blocks sharing a lambda; by identity."""
 
-    Attributes
-    ----------
-    a, b : ndarray (n, k)
-        Each signal's value at lambda = 0 and its slope in lambda, per grid instant. [-]
-    blocks : int
-        The k columns are this many equal consecutive blocks, block g following lambda_g
-        (the phases of a rise, each with its own duration). 1 by default.
-    """
-
+    #: Each signal's value at lambda = 0, per grid instant; ndarray (n, k). [-]
     a: FloatArray
+    #: Each signal's slope in lambda, per grid instant; ndarray (n, k). [-]
     b: FloatArray
+    #: The k columns are this many equal consecutive blocks, block g following lambda_g (the
+    #: phases of a rise, each with its own duration). 1 by default.
     blocks: int = 1
 
     def __post_init__(self) -> None:

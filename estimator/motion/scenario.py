@@ -17,42 +17,34 @@ from estimator.motion.unit_rise import UnitRise, phase_motion, unit_rise
 
 @dataclass(frozen=True)
 class Scenario:
-    """One patient: proportions, size, postures and timing.
+    """One patient: proportions, size, postures and timing."""
 
-    Attributes
-    ----------
-    body : Body
-        The segments the dynamics run on, per leg for shank and thigh: the patient's as
-        resolved, with a worn device's parts combined in (``worn``).
-    unit_body : Body
-        Their proportions: ``body`` per kg of body mass and per m of height, except that
-        table patients carry the table's own exact proportions.
-    body_mass_kg, height_m : float
-        The patient's size. [kg], [m]
-    seated, seat_off, standing : Posture
-        Start of phase 1, seat-off, end of phase 2. [rad]
-    phase1_duration_s, phase2_duration_s : float
-        Phase durations. [s]
-    trajectory : str
-        How phase 2 moves (:data:`estimator.motion.trajectory.TRAJECTORIES`).
-    gravity : float
-        Gravitational acceleration. [m/s^2]
-    worn : WornBody or None
-        The device the patient wears, combined into ``body`` (which the dynamics run on);
-        None for the patient alone. ``worn.patient`` is the patient's own body.
-    """
-
+    #: The segments the dynamics run on, per leg for shank and thigh: the patient's as resolved,
+    #: with a worn device's parts combined in (``worn``).
     body: Body
+    #: Their proportions: ``body`` per kg of body mass and per m of height, except that table
+    #: patients carry the table's own exact proportions.
     unit_body: Body
+    #: The patient's size: body mass. [kg]
     body_mass_kg: float
+    #: The patient's size: height. [m]
     height_m: float
+    #: Start of phase 1. [rad]
     seated: Posture
+    #: Seat-off: end of phase 1, start of phase 2. [rad]
     seat_off: Posture
+    #: End of phase 2. [rad]
     standing: Posture
+    #: Phase 1 duration. [s]
     phase1_duration_s: float
+    #: Phase 2 duration. [s]
     phase2_duration_s: float
+    #: How phase 2 moves (:data:`estimator.motion.trajectory.TRAJECTORIES`).
     trajectory: Trajectory = DEFAULT_TRAJECTORY
+    #: Gravitational acceleration. [m/s^2]
     gravity: float = STANDARD_GRAVITY
+    #: The device the patient wears, combined into ``body`` (which the dynamics run on); None
+    #: for the patient alone. ``worn.patient`` is the patient's own body.
     worn: WornBody | None = None
 
     @property
@@ -119,30 +111,21 @@ class Scenario:
 
 @dataclass(frozen=True)
 class Phase:
-    """One phase of one patient on the analysis grid.
+    """One phase of one patient on the analysis grid."""
 
-    Attributes
-    ----------
-    number : int
-        1 (seated lean) or 2 (rise).
-    time_s : ndarray (n,)
-        Time from the start of phase 1. [s]
-    samples : Samples
-        Joint motion at the grid instants. [rad], [rad/s], [rad/s^2]
-    moment : ndarray (n, 3)
-        Net joint moments, both legs: ankle plantarflexor, knee and hip extensor. [N*m]
-    power : ndarray (n, 3)
-        Moment times the joint velocity in the moment's own positive direction; positive
-        when the joint does work on the body. [W]
-    floor : ndarray (n, 2)
-        Floor force on the three links (F_x, F_z). [N]
-    """
-
+    #: 1 (seated lean) or 2 (rise).
     number: int
+    #: Time from the start of phase 1; ndarray (n,). [s]
     time_s: FloatArray
+    #: Joint motion at the grid instants. [rad], [rad/s], [rad/s^2]
     samples: Samples
+    #: Net joint moments, both legs: ankle plantarflexor, knee and hip extensor;
+    #: ndarray (n, 3). [N*m]
     moment: FloatArray
+    #: Moment times the joint velocity in the moment's own positive direction; positive when the
+    #: joint does work on the body; ndarray (n, 3). [W]
     power: FloatArray
+    #: Floor force on the three links (F_x, F_z); ndarray (n, 2). [N]
     floor: FloatArray
 
 

@@ -55,20 +55,16 @@ PEAK_SPEED_FACTOR: Final = 15.0 / 8.0
 
 @dataclass(frozen=True)
 class Samples:
-    """Joint trajectories at a set of instants of one phase.
+    """Joint trajectories at a set of instants of one phase."""
 
-    Attributes
-    ----------
-    s : ndarray (n,)
-        Normalised time t / T within the phase. [-]
-    q, qd, qdd : ndarray (n, 3)
-        Joint angles [rad], velocities [rad/s] and accelerations [rad/s^2]; columns ankle
-        dorsiflexion, knee flexion, hip flexion.
-    """
-
+    #: Normalised time t / T within the phase; ndarray (n,). [-]
     s: FloatArray
+    #: Joint angles, columns ankle dorsiflexion, knee flexion, hip flexion;
+    #: ndarray (n, 3). [rad]
     q: FloatArray
+    #: Joint velocities, columns as ``q``; ndarray (n, 3). [rad/s]
     qd: FloatArray
+    #: Joint accelerations, columns as ``q``; ndarray (n, 3). [rad/s^2]
     qdd: FloatArray
 
 
@@ -218,39 +214,27 @@ PhasePath = Callable[[Chain, FloatArray, FloatArray, float, FloatArray], Samples
 
 @dataclass(frozen=True)
 class TrajectoryKind:
-    """One way phase 2 can move, and what each consumer asks of it.
+    """One way phase 2 can move, and what each consumer asks of it."""
 
-    Attributes
-    ----------
-    name : str
-        Its key in :data:`TRAJECTORY_KINDS`, the contract's ``motion.trajectory``.
-    path : PhasePath
-        Phase 2's motion for one body or several (chain and postures with leading row axes);
-        raises InputError where a body has no such motion.
-    rows : PhasePath
-        The same for many bodies at once, NaN where a body has none, so that one impossible
-        body does not stop the rest (the sensitivities' perturbed bodies).
-    solved_hip : bool
-        True when the hip is solved, not minimum jerk: its peak speed is then the grid's, not
-        15/8 of its travel.
-    summary : str
-        How the contract's description of ``motion.trajectory`` names it.
-    label : str
-        The calculator's choice.
-    timing : str
-        The report's words for the motion, under "Timing".
-    off_the_feet : str
-        What else to change, besides the postures, when no pace of it keeps the centre of
-        pressure on the feet (a clause that follows "change the postures").
-    """
-
+    #: Its key in :data:`TRAJECTORY_KINDS`, the contract's ``motion.trajectory``.
     name: str
+    #: Phase 2's motion for one body or several (chain and postures with leading row axes);
+    #: raises InputError where a body has no such motion.
     path: PhasePath
+    #: The same for many bodies at once, NaN where a body has none, so that one impossible body
+    #: does not stop the rest (the sensitivities' perturbed bodies).
     rows: PhasePath
+    #: True when the hip is solved, not minimum jerk: its peak speed is then the grid's, not
+    #: 15/8 of its travel.
     solved_hip: bool
+    #: How the contract's description of ``motion.trajectory`` names it.
     summary: str
+    #: The calculator's choice.
     label: str
+    #: The report's words for the motion, under "Timing".
     timing: str
+    #: What else to change, besides the postures, when no pace of it keeps the centre of
+    #: pressure on the feet (a clause that follows "change the postures").
     off_the_feet: str
 
 

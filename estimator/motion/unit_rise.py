@@ -71,40 +71,28 @@ def phase_motion(
 
 @dataclass(frozen=True)
 class UnitPhase:
-    """One phase of the unit body (M = 1 kg, H = 1 m, g = 1 m/s^2, T = 1 s) on the grid.
+    """One phase of the unit body (M = 1 kg, H = 1 m, g = 1 m/s^2, T = 1 s) on the grid."""
 
-    Attributes
-    ----------
-    number : int
-        1 or 2.
-    start, end : Posture
-        Postures at the ends of the phase. [rad]
-    s : ndarray (n,)
-        Normalised instants. [-]
-    motion : Samples
-        Joint angles [rad] and their first two derivatives with respect to s.
-    gravity : ndarray (n, 3)
-        a: moments of the still postures under unit gravity. [-]
-    inertial : ndarray (n, 3)
-        b: moments of the motion without gravity. [-]
-    momentum_rate : ndarray (n, 2)
-        f: rate of change of the links' momentum (x, z). [-]
-    squares : ndarray (3, 3)
-        Rows: integrals over s of a^2, a b, b^2 per joint (Simpson's rule). [-]
-    peak_speed : ndarray (3,)
-        Largest |dq/ds| per joint: 15/8 |q1 - q0| for a minimum-jerk joint (exact), the
-        grid's refined peak for the balanced rise's solved hip. [rad]
-    """
-
+    #: 1 or 2.
     number: int
+    #: Posture at the start of the phase. [rad]
     start: Posture
+    #: Posture at the end of the phase. [rad]
     end: Posture
+    #: Normalised instants; ndarray (n,). [-]
     s: FloatArray
+    #: Joint angles [rad] and their first two derivatives with respect to s.
     motion: Samples
+    #: a: moments of the still postures under unit gravity; ndarray (n, 3). [-]
     gravity: FloatArray
+    #: b: moments of the motion without gravity; ndarray (n, 3). [-]
     inertial: FloatArray
+    #: f: rate of change of the links' momentum (x, z); ndarray (n, 2). [-]
     momentum_rate: FloatArray
+    #: Rows: integrals over s of a^2, a b, b^2 per joint (Simpson's rule); ndarray (3, 3). [-]
     squares: FloatArray
+    #: Largest |dq/ds| per joint: 15/8 |q1 - q0| for a minimum-jerk joint (exact), the grid's
+    #: refined peak for the balanced rise's solved hip; ndarray (3,). [rad]
     peak_speed: FloatArray
 
     @property
@@ -143,44 +131,29 @@ class UnitPeaks:
     """The peaks of a unit rise at given lambdas, per (lambda, phase, kind, joint): (u, 2, 2, 3).
 
     Kind 0 is the moment a + lambda b, kind 1 the power times T, (a + lambda b) w.
-
-    Attributes
-    ----------
-    index : ndarray of int
-        Grid index of the largest magnitude.
-    offset : ndarray
-        The refined peak's position from that index, in grid steps (within +-1).
-    magnitude : ndarray
-        The refined largest magnitude, per M g H. [-]
-    sign : ndarray
-        The signal's sign there (+1 plantarflexor or extensor, -1 the other way, 0 if none).
     """
 
+    #: Grid index of the largest magnitude.
     index: NDArray[np.intp]
+    #: The refined peak's position from that index, in grid steps (within +-1).
     offset: FloatArray
+    #: The refined largest magnitude, per M g H. [-]
     magnitude: FloatArray
+    #: The signal's sign there (+1 plantarflexor or extensor, -1 the other way, 0 if none).
     sign: FloatArray
 
 
 @dataclass(frozen=True, eq=False)
 class UnitRise:
-    """Both phases of a unit body through one posture set and trajectory; compared by identity.
+    """Both phases of a unit body through one posture set and trajectory; compared by identity."""
 
-    Attributes
-    ----------
-    body : Body
-        The proportions: masses per kg, lengths per m of height.
-    chain : Chain
-        Its lumped chain.
-    phases : tuple of UnitPhase
-        Phase 1 and phase 2.
-    trajectory : str
-        How phase 2 moves (:data:`estimator.motion.trajectory.TRAJECTORIES`).
-    """
-
+    #: The proportions: masses per kg, lengths per m of height.
     body: Body
+    #: Its lumped chain.
     chain: Chain
+    #: Phase 1 and phase 2.
     phases: tuple[UnitPhase, UnitPhase]
+    #: How phase 2 moves (:data:`estimator.motion.trajectory.TRAJECTORIES`).
     trajectory: Trajectory
 
     @cached_property
