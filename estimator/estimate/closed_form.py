@@ -47,51 +47,38 @@ from estimator.motion.unit_rise import UnitRise, unit_rise
 
 @dataclass(frozen=True)
 class Governing:
-    """The line of the law that gives one patient's peak.
+    """The line of the law that gives one patient's peak."""
 
-    Attributes
-    ----------
-    phase, line : int
-        Which phase and which of its lines (0-based).
-    intercept, slope : float
-        The line's coefficients; with a device, the patient's per kg of M. [-]
-    lam : float
-        lambda = H / (g T^2) of that phase for this patient. [-]
-    peak_nm : float
-        M g H (intercept + slope lambda), with a device plus
-        m_d g H (device_intercept + device_slope lambda): the whole peak. [N*m]
-    device_mass_kg : float
-        m_d, the worn device's moving mass; 0 without a device. [kg]
-    device_intercept, device_slope : float
-        The device's term per kg of m_d (module notes); 0 without a device. [-]
-    """
-
+    #: Which phase (1 or 2).
     phase: int
+    #: Which of its lines (0-based).
     line: int
+    #: The line's intercept; with a device, the patient's per kg of M. [-]
     intercept: float
+    #: The line's slope; with a device, the patient's per kg of M. [-]
     slope: float
+    #: lambda = H / (g T^2) of that phase for this patient. [-]
     lam: float
+    #: M g H (intercept + slope lambda), with a device plus m_d g H (device_intercept +
+    #: device_slope lambda): the whole peak. [N*m]
     peak_nm: float
+    #: m_d, the worn device's moving mass; 0 without a device. [kg]
     device_mass_kg: float = 0.0
+    #: The intercept of the device's term per kg of m_d (module notes); 0 without a device. [-]
     device_intercept: float = 0.0
+    #: The slope of the device's term per kg of m_d (module notes); 0 without a device. [-]
     device_slope: float = 0.0
 
 
 @dataclass(frozen=True, eq=False)
 class Law:
-    """The closed-form law for one (table, sex, posture set, trajectory); compared by identity.
+    """The closed-form law for one (table, sex, posture set, trajectory); compared by identity."""
 
-    Attributes
-    ----------
-    envelopes : dict
-        ``envelopes[joint][phase]`` is the :class:`Envelope` of that joint in that phase
-        (phase 1 for the hip only).
-    device_mass_kg : float
-        m_d, the moving mass of the device the law's patient wears, whose term the
-        envelopes carry; 0 without a device. [kg]
-    """
-
+    #: ``envelopes[joint][phase]`` is the :class:`Envelope` of that joint in that phase (phase 1
+    #: for the hip only).
     envelopes: dict[str, dict[int, Envelope]]
+    #: m_d, the moving mass of the device the law's patient wears, whose term the envelopes
+    #: carry; 0 without a device. [kg]
     device_mass_kg: float = 0.0
 
     @cached_property

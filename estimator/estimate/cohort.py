@@ -29,24 +29,17 @@ _LOADED: Final = np.array([LOADED[1], LOADED[2]], dtype=float)
 
 @dataclass(frozen=True)
 class Cohort:
-    """Patients sharing one unit rise, as arrays over patients (p,).
+    """Patients sharing one unit rise, as arrays over patients (p,)."""
 
-    Attributes
-    ----------
-    unit : UnitRise
-        Their shared proportions, postures and trajectory.
-    mass_kg, height_m : ndarray (p,)
-        Sizes. [kg], [m]
-    durations_s : ndarray (p, 2)
-        Phase 1 and phase 2 durations. [s]
-    gravity : float
-        [m/s^2]
-    """
-
+    #: Their shared proportions, postures and trajectory.
     unit: UnitRise
+    #: Sizes: body masses; ndarray (p,). [kg]
     mass_kg: FloatArray
+    #: Sizes: heights; ndarray (p,). [m]
     height_m: FloatArray
+    #: Phase 1 and phase 2 durations; ndarray (p, 2). [s]
     durations_s: FloatArray
+    #: Gravitational acceleration. [m/s^2]
     gravity: float = STANDARD_GRAVITY
 
     @property
@@ -62,67 +55,48 @@ class Cohort:
 
 @dataclass(frozen=True)
 class JointSummary:
-    """What one joint needs over the rise (both legs together).
+    """What one joint needs over the rise (both legs together)."""
 
-    Attributes
-    ----------
-    phase1_peak_nm : float or None
-        Largest |moment| in phase 1; None for ankle and knee (the seat carries them). [N*m]
-    phase2_peak_nm : float
-        Largest |moment| in phase 2. [N*m]
-    peak_nm : float
-        Largest |moment| over the rise. [N*m]
-    peak_signed_nm : float
-        The moment at that instant, with its sign (docs/design/physics.md). [N*m]
-    peak_time_s : float
-        When it occurs, from the start of phase 1. [s]
-    rms_nm : float
-        Root mean square moment over the phases in which the joint is loaded (hip: both;
-        ankle, knee: phase 2). [N*m]
-    peak_speed_deg_s : float
-        Largest |angular velocity|. [deg/s]
-    peak_power_w : float
-        Largest |moment x angular velocity|. [W]
-    """
-
+    #: Largest |moment| in phase 1; None for ankle and knee (the seat carries them). [N*m]
     phase1_peak_nm: float | None
+    #: Largest |moment| in phase 2. [N*m]
     phase2_peak_nm: float
+    #: Largest |moment| over the rise. [N*m]
     peak_nm: float
+    #: The moment at that instant, with its sign (docs/design/physics.md). [N*m]
     peak_signed_nm: float
+    #: When it occurs, from the start of phase 1. [s]
     peak_time_s: float
+    #: Root mean square moment over the phases in which the joint is loaded (hip: both; ankle,
+    #: knee: phase 2). [N*m]
     rms_nm: float
+    #: Largest |angular velocity|. [deg/s]
     peak_speed_deg_s: float
+    #: Largest |moment x angular velocity|. [W]
     peak_power_w: float
 
 
 @dataclass(frozen=True)
 class CohortSummary:
-    """Per-patient, per-joint figures of a :class:`Cohort`, each (p, 3) unless noted.
+    """Per-patient, per-joint figures of a :class:`Cohort`, each (p, 3) unless noted."""
 
-    Attributes
-    ----------
-    phase_peak : ndarray (p, 2, 3)
-        Signed moment at each phase's largest magnitude. [N*m]
-    phase_peak_s : ndarray (p, 2, 3)
-        Its normalised instant. [-]
-    phase_peak_index : ndarray (p, 2, 3)
-        The grid index nearest it.
-    rms_nm, peak_speed_deg_s, peak_power_w : ndarray (p, 3)
-        As in :class:`JointSummary`.
-    cop_min_m, cop_max_m : ndarray (p,)
-        Phase-2 centre of pressure extremes relative to the ankle. [m]
-    floor_pulls : ndarray (p,) of bool
-        The motion needs the floor to pull at some instant.
-    """
-
+    #: Signed moment at each phase's largest magnitude; ndarray (p, 2, 3). [N*m]
     phase_peak: FloatArray
+    #: Its normalised instant; ndarray (p, 2, 3). [-]
     phase_peak_s: FloatArray
+    #: The grid index nearest it; ndarray (p, 2, 3).
     phase_peak_index: NDArray[np.intp]
+    #: As :attr:`JointSummary.rms_nm`; ndarray (p, 3).
     rms_nm: FloatArray
+    #: As :attr:`JointSummary.peak_speed_deg_s`; ndarray (p, 3).
     peak_speed_deg_s: FloatArray
+    #: As :attr:`JointSummary.peak_power_w`; ndarray (p, 3).
     peak_power_w: FloatArray
+    #: Phase-2 centre of pressure's rear extreme relative to the ankle; ndarray (p,). [m]
     cop_min_m: FloatArray
+    #: Phase-2 centre of pressure's front extreme relative to the ankle; ndarray (p,). [m]
     cop_max_m: FloatArray
+    #: The motion needs the floor to pull at some instant; ndarray (p,) of bool.
     floor_pulls: NDArray[np.bool_]
 
     @cached_property

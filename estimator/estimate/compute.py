@@ -48,55 +48,36 @@ from estimator.motion.unit_rise import UnitRise, unit_rise
 
 @dataclass(frozen=True)
 class ClosedForm:
-    """The law's answer for this request.
+    """The law's answer for this request."""
 
-    Attributes
-    ----------
-    law : Law
-        Envelopes for (table, sex, posture set, trajectory); for a patient wearing a device,
-        their own, with the device's term.
-    peak_nm : dict of str to float
-        The law's peak moment per joint, both legs. [N*m]
-    max_relative_error : float
-        Largest |law - dynamics| / dynamics over the joints. [-]
-    """
-
+    #: Envelopes for (table, sex, posture set, trajectory); for a patient wearing a device,
+    #: their own, with the device's term.
     law: Law
+    #: The law's peak moment per joint, both legs. [N*m]
     peak_nm: dict[str, float]
+    #: Largest |law - dynamics| / dynamics over the joints. [-]
     max_relative_error: float
 
 
 @dataclass(frozen=True)
 class Estimate:
-    """Everything one estimate reports.
+    """Everything one estimate reports."""
 
-    Attributes
-    ----------
-    request : EstimateInput
-        What was asked.
-    scenario : Scenario
-        Resolved body, proportions, postures and timing.
-    joints : dict of str to JointSummary
-        Needs per joint, both legs.
-    ratings : dict of str to JointRating
-        Actuator ratings per joint.
-    closed_form : ClosedForm
-        The closed-form law's values and its error for this request.
-    balance : Balance
-        Centre-of-pressure extremes and verdict.
-    sensitivity : Sensitivity
-        How each peak changes with body size and each segment value.
-    warnings : list of str
-        Plain-language cautions, each saying what to do.
-    """
-
+    #: What was asked.
     request: EstimateInput
+    #: Resolved body, proportions, postures and timing.
     scenario: Scenario
+    #: Needs per joint, both legs.
     joints: dict[str, JointSummary]
+    #: Actuator ratings per joint.
     ratings: dict[str, JointRating[float]]
+    #: The closed-form law's values and its error for this request.
     closed_form: ClosedForm
+    #: Centre-of-pressure extremes and verdict.
     balance: Balance
+    #: How each peak changes with body size and each segment value.
     sensitivity: Sensitivity
+    #: Plain-language cautions, each saying what to do.
     warnings: list[str]
 
     @property
@@ -316,35 +297,23 @@ def estimate_cohort(
 
 @dataclass(frozen=True, eq=False)
 class CohortEstimate:
-    """Every figure of patients who share a rise, law and device, as arrays.
+    """Every figure of patients who share a rise, law and device, as arrays."""
 
-    Attributes
-    ----------
-    cohort : Cohort
-        The patients (p,) and their shared unit rise.
-    law : Law
-        Their closed-form law.
-    rating : Rating
-        Their device.
-    summary : CohortSummary
-        Peaks, RMS, speed, power and centre-of-pressure extremes.
-    sensitivity : CohortSensitivity
-        Derivatives of the peaks.
-    law_peak_nm : ndarray (p, 3)
-        The law's peaks. [N*m]
-    law_error : ndarray (p,)
-        Largest |law - dynamics| / dynamics over the joints. [-]
-    worn : WornBody or None
-        The device the (one) patient wears; None for patients alone.
-    """
-
+    #: The patients (p,) and their shared unit rise.
     cohort: Cohort
+    #: Their closed-form law.
     law: Law
+    #: Their device.
     rating: Rating
+    #: Peaks, RMS, speed, power and centre-of-pressure extremes.
     summary: CohortSummary
+    #: Derivatives of the peaks.
     sensitivity: CohortSensitivity
+    #: The law's peaks; ndarray (p, 3). [N*m]
     law_peak_nm: FloatArray
+    #: Largest |law - dynamics| / dynamics over the joints; ndarray (p,). [-]
     law_error: FloatArray
+    #: The device the (one) patient wears; None for patients alone.
     worn: WornBody | None = None
 
     @cached_property

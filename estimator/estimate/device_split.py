@@ -27,27 +27,23 @@ from estimator.motion.unit_rise import UnitRise
 
 @dataclass(frozen=True)
 class DeviceLines:
-    """A worn device's share of a unit rise's lines, to split the law (module notes).
+    """A worn device's share of a unit rise's lines, to split the law (module notes)."""
 
-    Attributes
-    ----------
-    mass_kg : float
-        m_d, the device's moving mass. [kg]
-    ratio : float
-        m_d / M. [-]
-    gravity, inertial : tuple of ndarray (n, 3)
-        Per phase, c and e: the moments of the device's parts alone per kg of m_d (per
-        m_d g H and per m_d H^2 / T^2) on the unit rise's own motion. [-]
-    patient_gravity, patient_inertial : tuple of ndarray (n, 3)
-        Per phase, a and b: the patient's own links as worn, per kg of M, on the same
-        motion. [-]
-    """
-
+    #: m_d, the device's moving mass. [kg]
     mass_kg: float
+    #: m_d / M. [-]
     ratio: float
+    #: Per phase, c: the gravity moments of the device's parts alone per kg of m_d (per m_d g H)
+    #: on the unit rise's own motion; tuple of ndarray (n, 3). [-]
     gravity: tuple[FloatArray, FloatArray]
+    #: Per phase, e: the inertial moments of the device's parts alone per kg of m_d (per m_d H^2
+    #: / T^2) on the unit rise's own motion; tuple of ndarray (n, 3). [-]
     inertial: tuple[FloatArray, FloatArray]
+    #: Per phase, a: the gravity moments of the patient's own links as worn, per kg of M, on the
+    #: same motion; tuple of ndarray (n, 3). [-]
     patient_gravity: tuple[FloatArray, FloatArray]
+    #: Per phase, b: the inertial moments of the patient's own links as worn, per kg of M, on
+    #: the same motion; tuple of ndarray (n, 3). [-]
     patient_inertial: tuple[FloatArray, FloatArray]
 
 

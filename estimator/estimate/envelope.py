@@ -51,23 +51,19 @@ def _round(x: float) -> float:
 
 @dataclass(frozen=True)
 class Envelope:
-    """Upper envelope of straight lines: F(lambda) = max_k (intercept_k + slope_k lambda).
+    """Upper envelope of straight lines: F(lambda) = max_k (intercept_k + slope_k lambda)."""
 
-    Attributes
-    ----------
-    intercepts, slopes : tuple of float
-        Line coefficients (dimensionless); with a device, the patient's per kg of M.
-    instants : tuple of float
-        Normalised instant s = t / T in the phase that each line is the moment of.
-    device_intercepts, device_slopes : tuple of float
-        With a device, each line's device term per kg of the device's moving mass
-        (:mod:`estimator.estimate.device_split`); empty without one.
-    """
-
+    #: Line intercepts (dimensionless); with a device, the patient's per kg of M.
     intercepts: tuple[float, ...]
+    #: Line slopes (dimensionless); with a device, the patient's per kg of M.
     slopes: tuple[float, ...]
+    #: Normalised instant s = t / T in the phase that each line is the moment of.
     instants: tuple[float, ...]
+    #: With a device, the intercept of each line's device term per kg of the device's moving
+    #: mass (:mod:`estimator.estimate.device_split`); empty without one.
     device_intercepts: tuple[float, ...] = ()
+    #: With a device, the slope of each line's device term per kg of the device's moving mass
+    #: (:mod:`estimator.estimate.device_split`); empty without one.
     device_slopes: tuple[float, ...] = ()
 
     def text(self, variable: str) -> str:

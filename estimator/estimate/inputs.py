@@ -52,46 +52,31 @@ PostureRule = Callable[[Body, float], tuple[Posture, Posture, Posture]]
 
 @dataclass(frozen=True)
 class SegmentValues:
-    """Overrides of one segment's table values; None keeps the table value.
+    """Overrides of one segment's table values; None keeps the table value."""
 
-    Attributes
-    ----------
-    mass_kg : float or None
-        Mass, per leg for shank and thigh. [kg]
-    length_m : float or None
-        Joint-to-joint length (HAT: hip to vertex). [m]
-    com_m : float or None
-        Centre of mass from the joint in ``COM_REFERENCE``. [m]
-    inertia_kg_m2 : float or None
-        Moment of inertia about the centre of mass, sagittal axis, per leg. [kg*m^2]
-    """
-
+    #: Mass, per leg for shank and thigh. [kg]
     mass_kg: float | None = None
+    #: Joint-to-joint length (HAT: hip to vertex). [m]
     length_m: float | None = None
+    #: Centre of mass from the joint in ``COM_REFERENCE``. [m]
     com_m: float | None = None
+    #: Moment of inertia about the centre of mass, sagittal axis, per leg. [kg*m^2]
     inertia_kg_m2: float | None = None
 
 
 @dataclass(frozen=True)
 class FootValues:
-    """Overrides of the foot's geometry (a shoe or a prosthetic foot); None keeps the table's.
+    """Overrides of the foot's geometry (a shoe or a prosthetic foot); None keeps the table's."""
 
-    Attributes
-    ----------
-    mass_kg : float or None
-        Mass of one foot; only in the mass budget. [kg]
-    length_m : float or None
-        Heel to toe tip; with one of heel and toe it places the other. [m]
-    ankle_height_m : float or None
-        Ankle joint centre over the floor. [m]
-    heel_m, toe_m : float or None
-        Heel and toe tip along x relative to the ankle (x forward). [m]
-    """
-
+    #: Mass of one foot; only in the mass budget. [kg]
     mass_kg: float | None = None
+    #: Heel to toe tip; with one of heel and toe it places the other. [m]
     length_m: float | None = None
+    #: Ankle joint centre over the floor. [m]
     ankle_height_m: float | None = None
+    #: Heel along x relative to the ankle (x forward). [m]
     heel_m: float | None = None
+    #: Toe tip along x relative to the ankle (x forward). [m]
     toe_m: float | None = None
 
 
@@ -115,53 +100,38 @@ MotionRules = tuple[Angles, float | None, Angles, float | None]
 
 @dataclass(frozen=True)
 class EstimateInput:
-    """What one estimate needs (docs/design/contract.md EstimateRequest, without the output switches).
+    """What one estimate needs (docs/design/contract.md EstimateRequest, without the output switches)."""
 
-    Attributes
-    ----------
-    body_mass_kg : float
-        Body mass. [kg]
-    height_m : float
-        Standing height. [m]
-    sex : str
-        "female" or "male".
-    anthropometry : str
-        A table of :data:`estimator.body.anthropometry.ANTHROPOMETRIC_TABLES`.
-    segments : mapping of str to SegmentValues
-        Overrides for "shank", "thigh", "hat".
-    foot : FootValues or None
-        Overrides of the foot, which sets the base of support (contract ``segments.foot``).
-    trajectory : str
-        How phase 2 moves: a trajectory of :data:`estimator.motion.trajectory.TRAJECTORY_KINDS`
-        (docs/design/physics.md).
-    seated, standing : Angles
-        Posture at the start of phase 1 and the end of phase 2. [deg]
-    seat_off_hip_flexion_deg : float or None
-        Hip flexion at seat-off; None for the balanced default. [deg]
-    seat_height_m : float or None
-        Chair seat height; if given, solves the seated knee flexion. [m]
-    phase1_duration_s, phase2_duration_s : float
-        Phase durations. [s]
-    rating : Rating
-        Device settings.
-    device : Device or None
-        What the patient wears (docs/design/device.md); None for the patient alone.
-    """
-
+    #: Body mass. [kg]
     body_mass_kg: float
+    #: Standing height. [m]
     height_m: float
+    #: "female" or "male".
     sex: str
+    #: A table of :data:`estimator.body.anthropometry.ANTHROPOMETRIC_TABLES`.
     anthropometry: str = DEFAULT_TABLE
+    #: Overrides for "shank", "thigh", "hat".
     segments: Mapping[str, SegmentValues] = field(default_factory=dict)
+    #: Overrides of the foot, which sets the base of support (contract ``segments.foot``).
     foot: FootValues | None = None
+    #: How phase 2 moves: a trajectory of :data:`estimator.motion.trajectory.TRAJECTORY_KINDS`
+    #: (docs/design/physics.md).
     trajectory: Trajectory = DEFAULT_TRAJECTORY
+    #: Posture at the start of phase 1. [deg]
     seated: Angles = field(default_factory=Angles)
+    #: Hip flexion at seat-off; None for the balanced default. [deg]
     seat_off_hip_flexion_deg: float | None = None
+    #: Posture at the end of phase 2. [deg]
     standing: Angles = field(default_factory=Angles)
+    #: Chair seat height; if given, solves the seated knee flexion. [m]
     seat_height_m: float | None = None
+    #: Phase 1 duration. [s]
     phase1_duration_s: float = 0.7
+    #: Phase 2 duration. [s]
     phase2_duration_s: float = 1.3
+    #: Device settings.
     rating: Rating = field(default_factory=Rating)
+    #: What the patient wears (docs/design/device.md); None for the patient alone.
     device: Device | None = None
 
     def __post_init__(self) -> None:

@@ -19,27 +19,18 @@ from estimator.motion.unit_rise import profile_instants
 
 @dataclass(frozen=True)
 class Profile:
-    """The rise sampled for plots and downloads (NaN where a value is undefined).
+    """The rise sampled for plots and downloads (NaN where a value is undefined)."""
 
-    Attributes
-    ----------
-    time_s : ndarray (n,)
-        From the start of phase 1. [s]
-    phase : ndarray (n,)
-        1 or 2.
-    angles_deg : ndarray (n, 3)
-        Ankle dorsiflexion, knee flexion, hip flexion. [deg]
-    moment_nm : ndarray (n, 3)
-        Net joint moments, both legs; NaN for ankle and knee in phase 1. [N*m]
-    cop_m : ndarray (n,)
-        Centre of pressure relative to the ankle; NaN in phase 1, and where the floor
-        would have to pull. [m]
-    """
-
+    #: From the start of phase 1; ndarray (n,). [s]
     time_s: FloatArray
+    #: 1 or 2; ndarray (n,).
     phase: FloatArray
+    #: Ankle dorsiflexion, knee flexion, hip flexion; ndarray (n, 3). [deg]
     angles_deg: FloatArray
+    #: Net joint moments, both legs; NaN for ankle and knee in phase 1; ndarray (n, 3). [N*m]
     moment_nm: FloatArray
+    #: Centre of pressure relative to the ankle; NaN in phase 1, and where the floor would have
+    #: to pull; ndarray (n,). [m]
     cop_m: FloatArray
 
 
@@ -61,24 +52,16 @@ def profile(result: Estimate) -> Profile:
 
 @dataclass(frozen=True)
 class PostureGeometry:
-    """Where a posture puts the body, for drawing: x forward from the ankle, z up from the floor.
+    """Where a posture puts the body, for drawing: x forward from the ankle, z up from the floor."""
 
-    Attributes
-    ----------
-    points : ndarray (4, 2)
-        Ankle, knee, hip and the HAT's top end (vertex). [m]
-    com : ndarray (2,)
-        Centre of mass of the three links. [m]
-    cop_m : float or None
-        Centre of pressure along x when the body stands still on its feet in this posture
-        (under the centre of mass); None when seated (the seat carries part of it). [m]
-    seat_height_m : float or None
-        Seat surface under the hip while seated. [m]
-    """
-
+    #: Ankle, knee, hip and the HAT's top end (vertex); ndarray (4, 2). [m]
     points: FloatArray
+    #: Centre of mass of the three links; ndarray (2,). [m]
     com: FloatArray
+    #: Centre of pressure along x when the body stands still on its feet in this posture (under
+    #: the centre of mass); None when seated (the seat carries part of it). [m]
     cop_m: float | None
+    #: Seat surface under the hip while seated. [m]
     seat_height_m: float | None
 
 

@@ -44,26 +44,17 @@ def motor_speed_rpm(joint_speed_deg_s: Value, gear_ratio: float) -> Value:
 
 @dataclass(frozen=True)
 class Rating:
-    """How the device shares and multiplies the need.
+    """How the device shares and multiplies the need."""
 
-    Attributes
-    ----------
-    safety_factor : float
-        Multiplier on the need, >= 1. [-]
-    leg_share : float
-        Share of the both-legs moment one actuator carries, in (0, 1]. [-]
-    assist_fraction : float
-        Share of the net moment the device supplies, in (0, 1]. [-]
-    gear_ratio : float or None
-        Motor turns per joint turn; None for no motor-side values. [-]
-    gear_efficiency : float
-        Gearbox efficiency, in (0, 1]. [-]
-    """
-
+    #: Multiplier on the need, >= 1. [-]
     safety_factor: float = 1.5
+    #: Share of the both-legs moment one actuator carries, in (0, 1]. [-]
     leg_share: float = 0.5
+    #: Share of the net moment the device supplies, in (0, 1]. [-]
     assist_fraction: float = 1.0
+    #: Motor turns per joint turn; None for no motor-side values. [-]
     gear_ratio: float | None = None
+    #: Gearbox efficiency, in (0, 1]. [-]
     gear_efficiency: float = 0.9
 
     @property
@@ -102,23 +93,19 @@ class Need(Protocol[_Value_co]):
 
 @dataclass(frozen=True)
 class JointRating(Generic[Value]):
-    """One actuator's rating at one joint (floats), or at every patient and joint (arrays (p, 3)).
+    """One actuator's rating at one joint (floats), or at every patient and joint (arrays (p, 3))."""
 
-    Attributes
-    ----------
-    rated_peak_torque_nm, rated_rms_torque_nm : float or ndarray
-        Joint-side rating. [N*m]
-    rated_peak_power_w : float or ndarray
-        Peak power times the same factors. [W]
-    motor_peak_torque_nm, motor_rms_torque_nm, motor_peak_speed_rpm : float or ndarray or None
-        Motor-side values through the gearbox, None without one. [N*m], [rpm]
-    """
-
+    #: Joint-side rating of the peak torque. [N*m]
     rated_peak_torque_nm: Value
+    #: Joint-side rating of the RMS torque. [N*m]
     rated_rms_torque_nm: Value
+    #: Peak power times the same factors. [W]
     rated_peak_power_w: Value
+    #: Motor-side peak torque through the gearbox, None without one. [N*m]
     motor_peak_torque_nm: Value | None
+    #: Motor-side RMS torque through the gearbox, None without one. [N*m]
     motor_rms_torque_nm: Value | None
+    #: Motor-side peak speed through the gearbox, None without one. [rpm]
     motor_peak_speed_rpm: Value | None
 
 

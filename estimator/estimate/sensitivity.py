@@ -51,21 +51,14 @@ RELATIVE_STEP: Final = 1e-4
 
 @dataclass(frozen=True)
 class Sensitivity:
-    """Derivatives of one patient's peak moments, per joint (ankle, knee, hip).
+    """Derivatives of one patient's peak moments, per joint (ankle, knee, hip)."""
 
-    Attributes
-    ----------
-    body_mass_nm_per_kg : ndarray (3,)
-        d peak / d body mass, table proportions kept. [N*m/kg]
-    height_nm_per_m : ndarray (3,)
-        d peak / d height, table proportions kept. [N*m/m]
-    segments : dict of (segment, field) to ndarray (3,)
-        d peak / d segment value, others held; shank and thigh per leg, both legs changed
-        together. [N*m per kg, per m, per kg*m^2]
-    """
-
+    #: d peak / d body mass, table proportions kept; ndarray (3,). [N*m/kg]
     body_mass_nm_per_kg: FloatArray
+    #: d peak / d height, table proportions kept; ndarray (3,). [N*m/m]
     height_nm_per_m: FloatArray
+    #: d peak / d segment value, others held; shank and thigh per leg, both legs changed
+    #: together; dict of (segment, field) to ndarray (3,). [N*m per kg, per m, per kg*m^2]
     segments: dict[tuple[str, str], FloatArray]
 
 
@@ -100,18 +93,14 @@ _LOADED_PHASE2: Final = 1
 
 @dataclass(frozen=True)
 class CohortSensitivity:
-    """Every patient's sensitivities as arrays; :meth:`patient` gives one :class:`Sensitivity`.
+    """Every patient's sensitivities as arrays; :meth:`patient` gives one :class:`Sensitivity`."""
 
-    Attributes
-    ----------
-    body_mass_nm_per_kg, height_nm_per_m : ndarray (p, 3)
-        As in :class:`Sensitivity`.
-    segments : ndarray (p, 3, 12)
-        d peak / d segment value per joint, in the order of :data:`PARAMETERS`.
-    """
-
+    #: As :attr:`Sensitivity.body_mass_nm_per_kg`; ndarray (p, 3).
     body_mass_nm_per_kg: FloatArray
+    #: As :attr:`Sensitivity.height_nm_per_m`; ndarray (p, 3).
     height_nm_per_m: FloatArray
+    #: d peak / d segment value per joint, in the order of :data:`PARAMETERS`;
+    #: ndarray (p, 3, 12).
     segments: FloatArray
 
     def patient(self, i: int) -> Sensitivity:

@@ -31,23 +31,19 @@ from estimator.motion.scenario import Phase
 
 @dataclass(frozen=True)
 class SimplerModels:
-    """Peak ankle moments of the simpler models beside the three-link one, phase 2.
+    """Peak ankle moments of the simpler models beside the three-link one, phase 2."""
 
-    Attributes
-    ----------
-    three_link_ankle_nm, tip_ankle_nm, sip_ankle_nm : float
-        Largest |plantarflexor moment|. [N*m]
-    tip_leg_force_n : float
-        Largest TIP leg force. [N]
-    tip_difference_percent, sip_difference_percent : float
-        (simpler - three-link) / three-link. [%]
-    """
-
+    #: The three-link model's largest |plantarflexor moment|. [N*m]
     three_link_ankle_nm: float
+    #: The TIP's largest |plantarflexor moment|. [N*m]
     tip_ankle_nm: float
+    #: The SIP's largest |plantarflexor moment|. [N*m]
     sip_ankle_nm: float
+    #: Largest TIP leg force. [N]
     tip_leg_force_n: float
+    #: (TIP - three-link) / three-link. [%]
     tip_difference_percent: float
+    #: (SIP - three-link) / three-link. [%]
     sip_difference_percent: float
 
 
