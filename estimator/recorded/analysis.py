@@ -62,21 +62,15 @@ def detect_seat_off(motion: SmoothMotion) -> float:
 
 @dataclass(frozen=True)
 class PlateFigures:
-    """What the force plates changed: kinematics-only peaks beside, and the residual.
+    """What the force plates changed: kinematics-only peaks beside, and the residual."""
 
-    Attributes
-    ----------
-    top_down_peak_nm : ndarray (3,)
-        Phase-2 peaks of the kinematics-only moments, ankle, knee, hip. [N*m]
-    residual_force_peak_n, residual_force_rms_n : float
-        Largest and RMS magnitude of measured minus implied floor force over phase 2. [N]
-    residual_moment_peak_nm : float
-        Largest |measured minus implied floor moment about the ankle|. [N*m]
-    """
-
+    #: Phase-2 peaks of the kinematics-only moments, ankle, knee, hip; ndarray (3,). [N*m]
     top_down_peak_nm: FloatArray
+    #: Largest magnitude of measured minus implied floor force over phase 2. [N]
     residual_force_peak_n: float
+    #: RMS magnitude of measured minus implied floor force over phase 2. [N]
     residual_force_rms_n: float
+    #: Largest |measured minus implied floor moment about the ankle|. [N*m]
     residual_moment_peak_nm: float
 
 
@@ -277,14 +271,9 @@ def postures(motion: SmoothMotion, seat_off_s: float) -> tuple[Posture, Posture,
 
 @dataclass(frozen=True)
 class RecordedEstimate(Estimate):
-    """An estimate over a recorded motion instead of the modelled one.
+    """An estimate over a recorded motion instead of the modelled one."""
 
-    Attributes
-    ----------
-    recorded : RecordedRise
-        The processed recording: its phases, seat-off and spline.
-    """
-
+    #: The processed recording: its phases, seat-off and spline.
     recorded: RecordedRise
 
     @property

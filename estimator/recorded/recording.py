@@ -44,20 +44,13 @@ SIDES: Final = ("mean", "r", "l")
 
 @dataclass(frozen=True)
 class Recording:
-    """A recorded rise as read.
+    """A recorded rise as read."""
 
-    Attributes
-    ----------
-    time_s : ndarray (n,)
-        Strictly increasing. [s]
-    angles : ndarray (n, 3)
-        Ankle dorsiflexion, knee flexion, hip flexion. [rad]
-    lines : ndarray (n,)
-        The file line of each sample, for messages.
-    """
-
+    #: Strictly increasing; ndarray (n,). [s]
     time_s: FloatArray
+    #: Ankle dorsiflexion, knee flexion, hip flexion; ndarray (n, 3). [rad]
     angles: FloatArray
+    #: The file line of each sample, for messages; ndarray (n,).
     lines: NDArray[np.int_]
 
 

@@ -51,24 +51,17 @@ RATE_PER_CUTOFF: Final = 4.0
 
 @dataclass(frozen=True)
 class SmoothMotion:
-    """The processed motion: a quintic spline of the filtered angles.
+    """The processed motion: a quintic spline of the filtered angles."""
 
-    Attributes
-    ----------
-    start_s, end_s : float
-        The part analysed, by default the whole recording (:meth:`within`). [s]
-    spline : BSpline
-        Angles [rad] against time [s]; its derivatives give velocities and accelerations.
-    cutoff_hz : float or None
-        The filter's cut-off, None when unfiltered. [Hz]
-    recorded_s : tuple of float
-        The whole recording's first and last instant, over which the angles were filtered. [s]
-    """
-
+    #: Start of the part analysed, by default of the whole recording (:meth:`within`). [s]
     start_s: float
+    #: End of the part analysed, by default of the whole recording (:meth:`within`). [s]
     end_s: float
+    #: Angles [rad] against time [s]; its derivatives give velocities and accelerations.
     spline: BSpline
+    #: The filter's cut-off, None when unfiltered. [Hz]
     cutoff_hz: float | None
+    #: The whole recording's first and last instant, over which the angles were filtered. [s]
     recorded_s: tuple[float, float]
 
     def at(self, t: FloatArray) -> Samples:

@@ -63,19 +63,15 @@ TORSO_AXIS_DEG: Final = math.degrees(math.atan2(0.03, 0.32))
 
 @dataclass(frozen=True)
 class TrunkAngles:
-    """Recorded trunk and arm angles, OpenSim's signs (extension positive), both arms averaged.
+    """Recorded trunk and arm angles, OpenSim's signs (extension positive), both arms averaged."""
 
-    Attributes
-    ----------
-    pelvis_tilt, lumbar_extension : ndarray (n,)
-        [rad]
-    arm_flex, elbow_flex : ndarray (n,) or None
-        Shoulder flexion and elbow flexion; None when the recording has no arms. [rad]
-    """
-
+    #: Pelvis tilt; ndarray (n,). [rad]
     pelvis_tilt: FloatArray
+    #: Lumbar extension; ndarray (n,). [rad]
     lumbar_extension: FloatArray
+    #: Shoulder flexion; ndarray (n,), None when the recording has no arms. [rad]
     arm_flex: FloatArray | None = None
+    #: Elbow flexion; ndarray (n,), None when the recording has no arms. [rad]
     elbow_flex: FloatArray | None = None
 
 

@@ -54,21 +54,15 @@ HIGH_PERCENTILE: Final = 97.5
 
 @dataclass(frozen=True)
 class PeakBand:
-    """The spread of each joint's peak over noise draws.
+    """The spread of each joint's peak over noise draws."""
 
-    Attributes
-    ----------
-    noise_rad : ndarray (3,)
-        Estimated noise of ankle, knee and hip angles (RMS). [rad]
-    low_nm, high_nm : ndarray (3,)
-        2.5 and 97.5 percentiles of each joint's peak |moment|, both legs. [N*m]
-    draws : int
-        Number of noise draws.
-    """
-
+    #: Estimated noise of ankle, knee and hip angles (RMS); ndarray (3,). [rad]
     noise_rad: FloatArray
+    #: 2.5 percentile of each joint's peak |moment|, both legs; ndarray (3,). [N*m]
     low_nm: FloatArray
+    #: 97.5 percentile of each joint's peak |moment|, both legs; ndarray (3,). [N*m]
     high_nm: FloatArray
+    #: Number of noise draws.
     draws: int
 
 

@@ -31,25 +31,19 @@ CONTROLLERS: Final[tuple[ControllerKind, ...]] = ("computed_torque", "pd")
 
 @dataclass(frozen=True)
 class Controller:
-    """How the device follows the plan.
+    """How the device follows the plan."""
 
-    Attributes
-    ----------
-    kind : str
-        "computed_torque" (planned inverse dynamics plus PD) or "pd" (PD alone).
-    bandwidth_hz : float
-        Closed-loop bandwidth the derived gains aim at. [Hz]
-    damping_ratio : float
-        Damping ratio the derived gains aim at. [-]
-    kp_nm_per_rad, kd_nm_s_per_rad : tuple of (float or None), (3,)
-        Gains per joint (ankle, knee, hip), both legs together; None: derived.
-        [N*m/rad], [N*m*s/rad]
-    """
-
+    #: "computed_torque" (planned inverse dynamics plus PD) or "pd" (PD alone).
     kind: ControllerKind = "computed_torque"
+    #: Closed-loop bandwidth the derived gains aim at. [Hz]
     bandwidth_hz: float = 4.0
+    #: Damping ratio the derived gains aim at. [-]
     damping_ratio: float = 1.0
+    #: Proportional gains per joint (ankle, knee, hip), both legs together; None:
+    #: derived. [N*m/rad]
     kp_nm_per_rad: tuple[float | None, float | None, float | None] = (None, None, None)
+    #: Derivative gains per joint (ankle, knee, hip), both legs together; None:
+    #: derived. [N*m*s/rad]
     kd_nm_s_per_rad: tuple[float | None, float | None, float | None] = (None, None, None)
 
 

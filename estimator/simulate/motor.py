@@ -49,24 +49,17 @@ def rated_motor(
 
 @dataclass(frozen=True)
 class Actuator:
-    """One joint's actuators as the integrator sees them (plain floats: one joint at a time).
+    """One joint's actuators as the integrator sees them (plain floats: one joint at a time)."""
 
-    Attributes
-    ----------
-    ratio, efficiency : float
-        The gear. [-]
-    peak_nm : float
-        Peak torque at the motor shaft. [N*m]
-    max_speed_rpm : float
-        No-load top speed. [rpm]
-    max_power_w : float
-        Power limit, inf without one. [W]
-    """
-
+    #: The gear's ratio. [-]
     ratio: float
+    #: The gear's efficiency. [-]
     efficiency: float
+    #: Peak torque at the motor shaft. [N*m]
     peak_nm: float
+    #: No-load top speed. [rpm]
     max_speed_rpm: float
+    #: Power limit, inf without one. [W]
     max_power_w: float
 
     @classmethod

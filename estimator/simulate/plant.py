@@ -47,27 +47,19 @@ Forward = Callable[[FloatArray, FloatArray, FloatArray], FloatArray]
 
 @dataclass(frozen=True)
 class Device:
-    """The device as the loop sees it: its controller, gains, rotors and actuators.
+    """The device as the loop sees it: its controller, gains, rotors and actuators."""
 
-    Attributes
-    ----------
-    kind : str
-        The controller's kind ("computed_torque" or "pd").
-    share : float
-        Leg share: what one actuator gives of the command. [-]
-    armature : ndarray (3,)
-        Reflected rotor inertia per joint, all its actuators. [kg*m^2]
-    kp, kd : ndarray (3,)
-        Gains, both legs together. [N*m/rad], [N*m*s/rad]
-    actuators : list of Actuator
-        Per joint (ankle, knee, hip).
-    """
-
+    #: The controller's kind ("computed_torque" or "pd").
     kind: ControllerKind
+    #: Leg share: what one actuator gives of the command. [-]
     share: float
+    #: Reflected rotor inertia per joint, all its actuators; ndarray (3,). [kg*m^2]
     armature: FloatArray
+    #: Proportional gains, both legs together; ndarray (3,). [N*m/rad]
     kp: FloatArray
+    #: Derivative gains, both legs together; ndarray (3,). [N*m*s/rad]
     kd: FloatArray
+    #: Per joint (ankle, knee, hip).
     actuators: list[Actuator]
 
 

@@ -40,92 +40,77 @@ class Reason:
 
 @dataclass(frozen=True)
 class JointOutcome:
-    """One joint over the simulated rise (per actuator unless said).
+    """One joint over the simulated rise (per actuator unless said)."""
 
-    Attributes
-    ----------
-    max_tracking_error_deg, rms_tracking_error_deg : float
-        |simulated - planned| over the samples where the joint moves. [deg]
-    final_error_deg : float
-        |simulated - standing| at the end. [deg]
-    time_at_torque_limit_s : float
-        Time the actuator's command was cut to its limit. [s]
-    peak_actuator_torque_nm : float
-        Largest |torque| one actuator gives, joint side. [N*m]
-    peak_motor_torque_nm, peak_motor_speed_rpm, peak_power_w : float
-        At the motor shaft: largest |torque|, |speed| and |torque x speed|. [N*m], [rpm], [W]
-    kp_nm_per_rad, kd_nm_s_per_rad : float
-        The gains used, both legs together.
-    """
-
+    #: Largest |simulated - planned| over the samples where the joint moves. [deg]
     max_tracking_error_deg: float
+    #: RMS of |simulated - planned| over the samples where the joint moves. [deg]
     rms_tracking_error_deg: float
+    #: |simulated - standing| at the end. [deg]
     final_error_deg: float
+    #: Time the actuator's command was cut to its limit. [s]
     time_at_torque_limit_s: float
+    #: Largest |torque| one actuator gives, joint side. [N*m]
     peak_actuator_torque_nm: float
+    #: At the motor shaft: largest |torque|. [N*m]
     peak_motor_torque_nm: float
+    #: At the motor shaft: largest |speed|. [rpm]
     peak_motor_speed_rpm: float
+    #: At the motor shaft: largest |torque x speed|. [W]
     peak_power_w: float
+    #: The proportional gain used, both legs together. [N*m/rad]
     kp_nm_per_rad: float
+    #: The derivative gain used, both legs together. [N*m*s/rad]
     kd_nm_s_per_rad: float
 
 
 @dataclass(frozen=True)
 class Simulation:
-    """The simulated rise, sample by sample (NaN where a held joint has no torque).
+    """The simulated rise, sample by sample (NaN where a held joint has no torque)."""
 
-    Attributes
-    ----------
-    time_s : ndarray (n,)
-        From the start of phase 1. [s]
-    phase : ndarray (n,)
-        1 or 2 (the hold counts as 2).
-    step_s : ndarray (n,)
-        How long each sample's torque is held: the step after it, 0 for the last. [s]
-    planned_q, q, qd, qdd : ndarray (n, 3)
-        Planned and simulated angles [rad], simulated speed [rad/s] and acceleration
-        [rad/s^2] (the acceleration under the sample's torque).
-    actuator_nm, limit_nm : ndarray (n, 3)
-        One actuator's torque and the limit it was held to in that direction, joint side,
-        moment convention (ankle plantarflexor, knee and hip extensor positive). [N*m]
-    patient_nm, applied_nm : ndarray (n, 3)
-        The patient's moment and the total (actuators and patient), both legs. [N*m]
-    motor_torque_nm, motor_speed_rad_s : ndarray (n, 3)
-        At one motor's shaft, the torque in the moment convention, the speed in the joint
-        angle's. [N*m], [rad/s]
-    at_limit : ndarray (n, 3) of bool
-        The command was cut.
-    armature_kg_m2 : ndarray (3,)
-        Reflected rotor inertia per joint, all its actuators. [kg*m^2]
-    kp, kd : ndarray (3,)
-        Gains used, both legs together. [N*m/rad], [N*m*s/rad]
-    hold_start_s : float
-        When the hold begins (end of phase 2). [s]
-    stopped : str or None
-        Which joint left its range of motion, if one did (the simulation stops there).
-    result : Estimate
-        The estimate whose rise was simulated.
-    """
-
+    #: From the start of phase 1; ndarray (n,). [s]
     time_s: FloatArray
+    #: 1 or 2 (the hold counts as 2); ndarray (n,).
     phase: FloatArray
+    #: How long each sample's torque is held: the step after it, 0 for the last;
+    #: ndarray (n,). [s]
     step_s: FloatArray
+    #: Planned angles; ndarray (n, 3). [rad]
     planned_q: FloatArray
+    #: Simulated angles; ndarray (n, 3). [rad]
     q: FloatArray
+    #: Simulated speed; ndarray (n, 3). [rad/s]
     qd: FloatArray
+    #: Simulated acceleration (the acceleration under the sample's torque);
+    #: ndarray (n, 3). [rad/s^2]
     qdd: FloatArray
+    #: One actuator's torque, joint side, moment convention (ankle plantarflexor, knee and hip
+    #: extensor positive); ndarray (n, 3). [N*m]
     actuator_nm: FloatArray
+    #: The limit that torque was held to in that direction, joint side, moment convention;
+    #: ndarray (n, 3). [N*m]
     limit_nm: FloatArray
+    #: The patient's moment, both legs; ndarray (n, 3). [N*m]
     patient_nm: FloatArray
+    #: The total moment (actuators and patient), both legs; ndarray (n, 3). [N*m]
     applied_nm: FloatArray
+    #: At one motor's shaft, the torque in the moment convention; ndarray (n, 3). [N*m]
     motor_torque_nm: FloatArray
+    #: At one motor's shaft, the speed in the joint angle's convention; ndarray (n, 3). [rad/s]
     motor_speed_rad_s: FloatArray
+    #: The command was cut; ndarray (n, 3) of bool.
     at_limit: np.ndarray
+    #: Reflected rotor inertia per joint, all its actuators; ndarray (3,). [kg*m^2]
     armature_kg_m2: FloatArray
+    #: Proportional gains used, both legs together; ndarray (3,). [N*m/rad]
     kp: FloatArray
+    #: Derivative gains used, both legs together; ndarray (3,). [N*m*s/rad]
     kd: FloatArray
+    #: When the hold begins (end of phase 2). [s]
     hold_start_s: float
+    #: Which joint left its range of motion, if one did (the simulation stops there).
     stopped: str | None
+    #: The estimate whose rise was simulated.
     result: Estimate = field(repr=False)
 
     @cached_property

@@ -42,44 +42,31 @@ TORQUE_SPEED_CAP: Final = 1e6
 
 @dataclass(frozen=True)
 class DutyCycle:
-    """How often the patient rises.
+    """How often the patient rises."""
 
-    Attributes
-    ----------
-    rises_per_hour : float
-        Complete cycles (rise, stand, sit down, sit) per hour. [1/h]
-    standing_dwell_s : float
-        Time standing still after each rise. [s]
-    include_sit_down : bool
-        Count the sit-down (the rise reversed) in the cycle.
-    """
-
+    #: Complete cycles (rise, stand, sit down, sit) per hour. [1/h]
     rises_per_hour: float
+    #: Time standing still after each rise. [s]
     standing_dwell_s: float = 30.0
+    #: Count the sit-down (the rise reversed) in the cycle.
     include_sit_down: bool = True
 
 
 @dataclass(frozen=True)
 class Cycle:
-    """One joint's load over the duty cycle (both legs unless named per actuator).
+    """One joint's load over the duty cycle (both legs unless named per actuator)."""
 
-    Attributes
-    ----------
-    period_s, sitting_dwell_s : float
-        Cycle length and the seated remainder. [s]
-    cycle_rms_nm : dict of str to float
-        RMS net joint moment over the cycle. [N*m]
-    rated_cycle_rms_torque_nm : dict of str to float
-        That times leg share, assist and safety factor: the continuous rating. [N*m]
-    positive_work_j, negative_work_j : dict of str to float
-        Work the joint does on the body and absorbs from it during one rise. [J]
-    """
-
+    #: Cycle length. [s]
     period_s: float
+    #: The seated remainder of the cycle. [s]
     sitting_dwell_s: float
+    #: RMS net joint moment over the cycle. [N*m]
     cycle_rms_nm: dict[str, float]
+    #: That times leg share, assist and safety factor: the continuous rating. [N*m]
     rated_cycle_rms_torque_nm: dict[str, float]
+    #: Work the joint does on the body during one rise. [J]
     positive_work_j: dict[str, float]
+    #: Work the joint absorbs from the body during one rise. [J]
     negative_work_j: dict[str, float]
 
 
@@ -149,33 +136,23 @@ def cycle(result: Estimate, duty: DutyCycle) -> Cycle:
 
 @dataclass(frozen=True)
 class Motor:
-    """A candidate motor with its gearbox.
+    """A candidate motor with its gearbox."""
 
-    Attributes
-    ----------
-    name : str
-        As the user calls it.
-    continuous_torque_nm, peak_torque_nm : float
-        Motor-shaft ratings. [N*m]
-    max_speed_rpm : float
-        No-load top speed. [rpm]
-    gear_ratio : float
-        Motor turns per joint turn. [-]
-    gear_efficiency : float
-        In (0, 1]. [-]
-    rotor_inertia_kg_m2 : float
-        Rotor inertia, 0 if unknown. [kg*m^2]
-    max_power_w : float or None
-        Mechanical power limit, if the datasheet gives one. [W]
-    """
-
+    #: As the user calls it.
     name: str
+    #: Motor-shaft continuous torque rating. [N*m]
     continuous_torque_nm: float
+    #: Motor-shaft peak torque rating. [N*m]
     peak_torque_nm: float
+    #: No-load top speed. [rpm]
     max_speed_rpm: float
+    #: Motor turns per joint turn. [-]
     gear_ratio: float
+    #: In (0, 1]. [-]
     gear_efficiency: float = 0.9
+    #: Rotor inertia, 0 if unknown. [kg*m^2]
     rotor_inertia_kg_m2: float = 0.0
+    #: Mechanical power limit, if the datasheet gives one. [W]
     max_power_w: float | None = None
 
 
@@ -206,19 +183,13 @@ def _check(need: float, capacity: float) -> Check:
 
 @dataclass(frozen=True)
 class MotorCheck:
-    """A motor against one joint.
+    """A motor against one joint."""
 
-    Attributes
-    ----------
-    checks : dict of str to Check
-        "peak_torque_nm", "cycle_rms_torque_nm", "speed_rpm", "torque_speed" (the largest
-        share of the available torque used at any speed, as a fraction of 1) and, with a
-        power limit, "power_w".
-    passes : bool
-        Every check passes.
-    """
-
+    #: "peak_torque_nm", "cycle_rms_torque_nm", "speed_rpm", "torque_speed" (the largest share
+    #: of the available torque used at any speed, as a fraction of 1) and, with a power limit,
+    #: "power_w".
     checks: dict[str, Check]
+    #: Every check passes.
     passes: bool
 
 

@@ -54,33 +54,24 @@ DEVICE_GRID_MAX: Final = 441
 
 @dataclass(frozen=True)
 class Population:
-    """Who the device must serve.
+    """Who the device must serve."""
 
-    Attributes
-    ----------
-    mass_range_kg, height_range_m : tuple of float
-        Inclusive ranges. [kg], [m]
-    sexes : tuple of str
-        "female" and/or "male".
-    anthropometry : str
-        Segment table.
-    paces : tuple of (float, float)
-        Phase 1 and phase 2 durations of each pace to cover (e.g. the slowest and the
-        fastest rise). [s]
-    rating : Rating
-        Device settings.
-    template : EstimateInput
-        Postures, other motion rules and the device every patient shares (its size, sex,
-        table, segments and rating are ignored). A device worn makes every grid patient
-        computed (module notes).
-    """
-
+    #: Inclusive range of body mass. [kg]
     mass_range_kg: tuple[float, float]
+    #: Inclusive range of height. [m]
     height_range_m: tuple[float, float]
+    #: "female" and/or "male".
     sexes: tuple[str, ...] = ("female", "male")
+    #: Segment table.
     anthropometry: str = DEFAULT_TABLE
+    #: Phase 1 and phase 2 durations of each pace to cover (e.g. the slowest and the fastest
+    #: rise). [s]
     paces: tuple[tuple[float, float], ...] = ((0.7, 1.3),)
+    #: Device settings.
     rating: Rating = field(default_factory=Rating)
+    #: Postures, other motion rules and the device every patient shares (its size, sex, table,
+    #: segments and rating are ignored). A device worn makes every grid patient computed (module
+    #: notes).
     template: EstimateInput | None = None
 
 
@@ -97,38 +88,30 @@ class Governing:
 
 @dataclass(frozen=True)
 class PopulationAnswer:
-    """The rating that covers everyone, who sets it, and the grid behind it.
+    """The rating that covers everyone, who sets it, and the grid behind it."""
 
-    Attributes
-    ----------
-    peak_nm, rated_peak_torque_nm : dict of str to float
-        Per joint, the largest need (both legs) and its actuator rating. [N*m]
-    governing : dict of str to Governing
-        Per joint, whose need it is.
-    method : str
-        How the worst case was found.
-    masses_kg, heights_m : ndarray (n_m,), (n_h,)
-        The grid. [kg], [m]
-    rated_nm : dict of str to ndarray (n_m, n_h)
-        Per joint, the rating each grid patient needs (worst of sexes and paces). [N*m]
-    rated_per_kg_nm : dict of str to ndarray (n_h,) or None
-        Per joint and grid height, the rating per kg of body mass (worst of sexes and
-        paces); a patient of mass M needs M times it. None with a device worn, whose need
-        is not proportional to M. [N*m/kg]
-    exact : bool
-        True when the worst case is proven for every patient in the ranges (the
-        scaling-law argument held for every sex and pace). False with a device worn: every
-        grid patient is computed, but between grid points nothing is proven.
-    """
-
+    #: Per joint, the largest need (both legs). [N*m]
     peak_nm: dict[str, float]
+    #: Per joint, that need's actuator rating. [N*m]
     rated_peak_torque_nm: dict[str, float]
+    #: Per joint, whose need it is.
     governing: dict[str, Governing]
+    #: How the worst case was found.
     method: str
+    #: The grid's masses; ndarray (n_m,). [kg]
     masses_kg: FloatArray
+    #: The grid's heights; ndarray (n_h,). [m]
     heights_m: FloatArray
+    #: Per joint, the rating each grid patient needs (worst of sexes and paces), dict of str to
+    #: ndarray (n_m, n_h). [N*m]
     rated_nm: dict[str, FloatArray]
+    #: Per joint and grid height, the rating per kg of body mass (worst of sexes and paces),
+    #: dict of str to ndarray (n_h,); a patient of mass M needs M times it. None with a device
+    #: worn, whose need is not proportional to M. [N*m/kg]
     rated_per_kg_nm: dict[str, FloatArray] | None
+    #: True when the worst case is proven for every patient in the ranges (the scaling-law
+    #: argument held for every sex and pace). False with a device worn: every grid patient is
+    #: computed, but between grid points nothing is proven.
     exact: bool
 
 
@@ -284,21 +267,15 @@ def _size_worn(population: Population, heights: int, masses: int) -> PopulationA
 
 @dataclass(frozen=True)
 class Exhaustive:
-    """Every patient of a population grid estimated, worst case per joint.
+    """Every patient of a population grid estimated, worst case per joint."""
 
-    Attributes
-    ----------
-    patients : int
-        How many were estimated (masses x heights x sexes x paces).
-    peak_nm, rated_peak_torque_nm : dict of str to float
-        Per joint, the largest need (both legs) and its actuator rating. [N*m]
-    governing : dict of str to Governing
-        Per joint, whose need it is.
-    """
-
+    #: How many were estimated (masses x heights x sexes x paces).
     patients: int
+    #: Per joint, the largest need (both legs). [N*m]
     peak_nm: dict[str, float]
+    #: Per joint, that need's actuator rating. [N*m]
     rated_peak_torque_nm: dict[str, float]
+    #: Per joint, whose need it is.
     governing: dict[str, Governing]
 
 
