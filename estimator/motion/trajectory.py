@@ -125,15 +125,8 @@ def balanced(chain: Chain, start: FloatArray, end: FloatArray, duration_s: float
         Link parameters, (3,) or (..., 3) to match ``start`` and ``end``.
     start, end : ndarray (..., 3)
         Joint angles at seat-off and standing. [rad]
-    duration_s : float
-        Phase duration T. [s]
-    s : ndarray (n,)
-        Normalised instants t / T in [0, 1]. [-]
-
-    Returns
-    -------
-    Samples
-        q, qd, qdd shaped (..., n, 3).
+    duration_s, s
+        As in :func:`minimum_jerk`, and so are the shapes returned.
 
     Raises
     ------
