@@ -161,6 +161,40 @@ def _estimates(
     return out
 
 
+def _grid(population: Population, heights: int, masses: int) -> tuple[FloatArray, FloatArray]:
+    """Return the grid over the population's ranges: ``masses`` body masses [kg], ``heights`` heights [m]."""
+    return np.linspace(*population.mass_range_kg, masses), np.linspace(*population.height_range_m, heights)
+
+
+def _answer(
+    population: Population,
+    worst: dict[str, tuple[float, Governing]],
+    grid: tuple[FloatArray, FloatArray],
+    rated_nm: dict[str, FloatArray],
+    method: str,
+    *,
+    per_kg: dict[str, FloatArray] | None,
+    exact: bool,
+) -> PopulationAnswer:
+    """Return the answer on ``grid`` (masses, heights) whose worst (need, who) per joint is ``worst``.
+
+    The need's rating takes ``population``'s device factors; ``rated_nm``, ``per_kg`` and
+    ``exact`` are :class:`PopulationAnswer`'s ``rated_nm``, ``rated_per_kg_nm`` and ``exact``.
+    """
+    factor = population.rating.factor
+    return PopulationAnswer(
+        peak_nm={n: worst[n][0] for n in JOINTS},
+        rated_peak_torque_nm={n: worst[n][0] * factor for n in JOINTS},
+        governing={n: worst[n][1] for n in JOINTS},
+        method=method,
+        masses_kg=grid[0],
+        heights_m=grid[1],
+        rated_nm=rated_nm,
+        rated_per_kg_nm=per_kg,
+        exact=exact,
+    )
+
+
 def size(population: Population, heights: int | None = None, masses: int | None = None) -> PopulationAnswer:
     """Return the rating that covers every patient of ``population``.
 
@@ -176,8 +210,7 @@ def size(population: Population, heights: int | None = None, masses: int | None 
     if _wears_device(population):
         return _size_worn(population, heights or DEVICE_GRID, masses or DEVICE_GRID)
     heights, masses = heights or GRID_HEIGHTS, masses or GRID_MASSES
-    h_grid = np.linspace(*population.height_range_m, heights)
-    m_grid = np.linspace(*population.mass_range_kg, masses)
+    m_grid, h_grid = _grid(population, heights, masses)
     m_max = population.mass_range_kg[1]
     rated_per_kg = {j: np.zeros(heights) for j in JOINTS}
     worst: dict[str, tuple[float, Governing]] = {}
@@ -194,7 +227,6 @@ def size(population: Population, heights: int | None = None, masses: int | None 
                 k = int(np.argmax(peaks))
                 if name not in worst or peaks[k] > worst[name][0]:
                     worst[name] = (float(peaks[k]), Governing(m_max, float(h_grid[k]), sex, *pace))
-    factor = population.rating.factor
     mass_part = "moments are linear in body mass, so the largest mass governs"
     if exact:
         height_part = (
@@ -207,17 +239,8 @@ def size(population: Population, heights: int | None = None, masses: int | None 
             "sex and pace is reported (grid search)"
         )
     method = f"{mass_part}; {height_part}; every sex and pace given is evaluated"
-    return PopulationAnswer(
-        peak_nm={n: worst[n][0] for n in JOINTS},
-        rated_peak_torque_nm={n: worst[n][0] * factor for n in JOINTS},
-        governing={n: worst[n][1] for n in JOINTS},
-        method=method,
-        masses_kg=m_grid,
-        heights_m=h_grid,
-        rated_nm={n: m_grid[:, None] * rated_per_kg[n][None, :] for n in JOINTS},
-        rated_per_kg_nm=rated_per_kg,
-        exact=exact,
-    )
+    rated_nm = {n: m_grid[:, None] * rated_per_kg[n][None, :] for n in JOINTS}
+    return _answer(population, worst, (m_grid, h_grid), rated_nm, method, per_kg=rated_per_kg, exact=exact)
 
 
 def _size_worn(population: Population, heights: int, masses: int) -> PopulationAnswer:
@@ -229,8 +252,7 @@ def _size_worn(population: Population, heights: int, masses: int) -> PopulationA
             f"masses x heights per sex ({heights * masses} asked): take a coarser grid, e.g. "
             f"{DEVICE_GRID} x {DEVICE_GRID}",
         )
-    h_grid = np.linspace(*population.height_range_m, heights)
-    m_grid = np.linspace(*population.mass_range_kg, masses)
+    m_grid, h_grid = _grid(population, heights, masses)
     durations = np.array(population.paces, dtype=float).reshape(-1, 2)
     peaks = np.zeros((masses, heights, len(JOINTS)))  # worst of sexes and paces
     worst: dict[str, tuple[float, Governing]] = {}
@@ -252,17 +274,8 @@ def _size_worn(population: Population, heights: int, masses: int) -> PopulationA
         "proportional to body mass, and the postures move with it), so the worst grid patient "
         "is reported; exact on the grid, with no proof that a corner governs between its points"
     )
-    return PopulationAnswer(
-        peak_nm={n: worst[n][0] for n in JOINTS},
-        rated_peak_torque_nm={n: worst[n][0] * factor for n in JOINTS},
-        governing={n: worst[n][1] for n in JOINTS},
-        method=method,
-        masses_kg=m_grid,
-        heights_m=h_grid,
-        rated_nm={n: peaks[:, :, j] * factor for j, n in enumerate(JOINTS)},
-        rated_per_kg_nm=None,
-        exact=False,
-    )
+    rated_nm = {n: peaks[:, :, j] * factor for j, n in enumerate(JOINTS)}
+    return _answer(population, worst, (m_grid, h_grid), rated_nm, method, per_kg=None, exact=False)
 
 
 @dataclass(frozen=True)
@@ -292,8 +305,7 @@ def exhaustive(population: Population, heights: int, masses: int) -> Exhaustive:
     is a full :func:`~estimator.estimate.compute.estimate_many` estimate of their own (its
     closed-form law included), some 0.1 s each: the check on :func:`size`'s summaries.
     """
-    h_grid = np.linspace(*population.height_range_m, heights)
-    m_grid = np.linspace(*population.mass_range_kg, masses)
+    m_grid, h_grid = _grid(population, heights, masses)
     mass, height = (a.reshape(-1) for a in np.meshgrid(m_grid, h_grid, indexing="ij"))
     worst: dict[str, tuple[float, float, Governing]] = {}
     count = 0
