@@ -39,10 +39,10 @@ x_cop R_z + h_a R_x - m_f g x_f - M_pf = 0, so
 which is docs/design/physics.md's massless-foot formula at m_f = 0. Still standing, it is
 the mass-weighted mean of the links' centre of mass and the feet parts' x. Both added terms
 are constants of the motion, so the CoP's numerator and denominator stay linear in
-L = H / (g T2^2) and the fastest balanced rise is still found exactly. :class:`WornBody`
-carries m_f (:attr:`WornBody.feet_mass_kg`) and x_f (:attr:`WornBody.feet_com_x_m`), and so
-does the worn body's foot (``Foot.device_mass_kg``, ``Foot.device_com_x_m``), so every
-function that reads a body's foot for the centre of pressure counts them.
+L = H / (g T2^2) and the fastest balanced rise is still found exactly. The worn body's foot
+carries m_f and x_f (``Foot.device_mass_kg``, ``Foot.device_com_x_m``, which
+:attr:`WornBody.feet_mass_kg` and :attr:`WornBody.feet_com_x_m` read), so every function
+that reads a body's foot for the centre of pressure counts them.
 
 The device alone (:func:`device_body`): the same parts lumped per link without the
 patient's segments. The moments are linear in each link's m, m s and J + m s^2, so on any
@@ -73,18 +73,30 @@ class WornBody:
     patient: Body
     #: The device worn.
     device: Device
-    #: Mass of the device's feet parts, every leg's; on the floor, in no joint moment. [kg]
-    feet_mass_kg: float
-    #: Their mass-weighted centre along x ahead of the ankle; 0 when they weigh nothing. [m]
-    feet_com_x_m: float
-    #: The whole device's mass. [kg]
-    total_mass_kg: float
-    #: What the device puts on shank, thigh and HAT. [kg]
-    moving_mass_kg: float
     #: Link mass a prosthesis takes away: the replaced shank and the part of the residual
     #: segment the amputation took (the biological foot is massless in the dynamics and not
     #: counted). [kg]
     removed_mass_kg: float
+
+    @property
+    def feet_mass_kg(self) -> float:
+        """Mass of the device's feet parts, every leg's; on the floor, in no joint moment. [kg]"""
+        return self.body.foot.device_mass_kg
+
+    @property
+    def feet_com_x_m(self) -> float:
+        """Their mass-weighted centre along x ahead of the ankle; 0 when they weigh nothing. [m]"""
+        return self.body.foot.device_com_x_m
+
+    @property
+    def total_mass_kg(self) -> float:
+        """The whole device's mass. [kg]"""
+        return self.device.total_mass_kg
+
+    @property
+    def moving_mass_kg(self) -> float:
+        """What the device puts on shank, thigh and HAT. [kg]"""
+        return self.device.moving_mass_kg
 
 
 #: A body on a link: (mass [kg], centre along the link in Body's convention [m], own
@@ -123,16 +135,7 @@ def wear(body: Body, device: Device) -> WornBody:
         hat=Segment(lumped_hat[0], hat.length_m, lumped_hat[1], lumped_hat[2]),
         foot=replace(body.foot, device_mass_kg=feet_mass, device_com_x_m=feet_x),
     )
-    return WornBody(
-        body=worn,
-        patient=body,
-        device=device,
-        feet_mass_kg=feet_mass,
-        feet_com_x_m=feet_x,
-        total_mass_kg=device.total_mass_kg,
-        moving_mass_kg=device.moving_mass_kg,
-        removed_mass_kg=removed,
-    )
+    return WornBody(body=worn, patient=body, device=device, removed_mass_kg=removed)
 
 
 def worn_patient(body: Body, device: Device) -> Body:
