@@ -54,33 +54,24 @@ DEVICE_GRID_MAX: Final = 441
 
 @dataclass(frozen=True)
 class Population:
-    """Who the device must serve.
+    """Who the device must serve."""
 
-    Attributes
-    ----------
-    mass_range_kg, height_range_m : tuple of float
-        Inclusive ranges. [kg], [m]
-    sexes : tuple of str
-        "female" and/or "male".
-    anthropometry : str
-        Segment table.
-    paces : tuple of (float, float)
-        Phase 1 and phase 2 durations of each pace to cover (e.g. the slowest and the
-        fastest rise). [s]
-    rating : Rating
-        Device settings.
-    template : EstimateInput
-        Postures, other motion rules and the device every patient shares (its size, sex,
-        table, segments and rating are ignored). A device worn makes every grid patient
-        computed (module notes).
-    """
-
+    #: Inclusive range of body mass. [kg]
     mass_range_kg: tuple[float, float]
+    #: Inclusive range of height. [m]
     height_range_m: tuple[float, float]
+    #: "female" and/or "male".
     sexes: tuple[str, ...] = ("female", "male")
+    #: Segment table.
     anthropometry: str = DEFAULT_TABLE
+    #: Phase 1 and phase 2 durations of each pace to cover (e.g. the slowest and the fastest
+    #: rise). [s]
     paces: tuple[tuple[float, float], ...] = ((0.7, 1.3),)
+    #: Device settings.
     rating: Rating = field(default_factory=Rating)
+    #: Postures, other motion rules and the device every patient shares (its size, sex, table,
+    #: segments and rating are ignored). A device worn makes every grid patient computed (module
+    #: notes).
     template: EstimateInput | None = None
 
 
@@ -97,38 +88,30 @@ class Governing:
 
 @dataclass(frozen=True)
 class PopulationAnswer:
-    """The rating that covers everyone, who sets it, and the grid behind it.
+    """The rating that covers everyone, who sets it, and the grid behind it."""
 
-    Attributes
-    ----------
-    peak_nm, rated_peak_torque_nm : dict of str to float
-        Per joint, the largest need (both legs) and its actuator rating. [N*m]
-    governing : dict of str to Governing
-        Per joint, whose need it is.
-    method : str
-        How the worst case was found.
-    masses_kg, heights_m : ndarray (n_m,), (n_h,)
-        The grid. [kg], [m]
-    rated_nm : dict of str to ndarray (n_m, n_h)
-        Per joint, the rating each grid patient needs (worst of sexes and paces). [N*m]
-    rated_per_kg_nm : dict of str to ndarray (n_h,) or None
-        Per joint and grid height, the rating per kg of body mass (worst of sexes and
-        paces); a patient of mass M needs M times it. None with a device worn, whose need
-        is not proportional to M. [N*m/kg]
-    exact : bool
-        True when the worst case is proven for every patient in the ranges (the
-        scaling-law argument held for every sex and pace). False with a device worn: every
-        grid patient is computed, but between grid points nothing is proven.
-    """
-
+    #: Per joint, the largest need (both legs). [N*m]
     peak_nm: dict[str, float]
+    #: Per joint, that need's actuator rating. [N*m]
     rated_peak_torque_nm: dict[str, float]
+    #: Per joint, whose need it is.
     governing: dict[str, Governing]
+    #: How the worst case was found.
     method: str
+    #: The grid's masses; ndarray (n_m,). [kg]
     masses_kg: FloatArray
+    #: The grid's heights; ndarray (n_h,). [m]
     heights_m: FloatArray
+    #: Per joint, the rating each grid patient needs (worst of sexes and paces), dict of str to
+    #: ndarray (n_m, n_h). [N*m]
     rated_nm: dict[str, FloatArray]
+    #: Per joint and grid height, the rating per kg of body mass (worst of sexes and paces),
+    #: dict of str to ndarray (n_h,); a patient of mass M needs M times it. None with a device
+    #: worn, whose need is not proportional to M. [N*m/kg]
     rated_per_kg_nm: dict[str, FloatArray] | None
+    #: True when the worst case is proven for every patient in the ranges (the scaling-law
+    #: argument held for every sex and pace). False with a device worn: every grid patient is
+    #: computed, but between grid points nothing is proven.
     exact: bool
 
 
@@ -178,6 +161,40 @@ def _estimates(
     return out
 
 
+def _grid(population: Population, heights: int, masses: int) -> tuple[FloatArray, FloatArray]:
+    """Return the grid over the population's ranges: ``masses`` body masses [kg], ``heights`` heights [m]."""
+    return np.linspace(*population.mass_range_kg, masses), np.linspace(*population.height_range_m, heights)
+
+
+def _answer(
+    population: Population,
+    worst: dict[str, tuple[float, Governing]],
+    grid: tuple[FloatArray, FloatArray],
+    rated_nm: dict[str, FloatArray],
+    method: str,
+    *,
+    per_kg: dict[str, FloatArray] | None,
+    exact: bool,
+) -> PopulationAnswer:
+    """Return the answer on ``grid`` (masses, heights) whose worst (need, who) per joint is ``worst``.
+
+    The need's rating takes ``population``'s device factors; ``rated_nm``, ``per_kg`` and
+    ``exact`` are :class:`PopulationAnswer`'s ``rated_nm``, ``rated_per_kg_nm`` and ``exact``.
+    """
+    factor = population.rating.factor
+    return PopulationAnswer(
+        peak_nm={n: worst[n][0] for n in JOINTS},
+        rated_peak_torque_nm={n: worst[n][0] * factor for n in JOINTS},
+        governing={n: worst[n][1] for n in JOINTS},
+        method=method,
+        masses_kg=grid[0],
+        heights_m=grid[1],
+        rated_nm=rated_nm,
+        rated_per_kg_nm=per_kg,
+        exact=exact,
+    )
+
+
 def size(population: Population, heights: int | None = None, masses: int | None = None) -> PopulationAnswer:
     """Return the rating that covers every patient of ``population``.
 
@@ -193,8 +210,7 @@ def size(population: Population, heights: int | None = None, masses: int | None 
     if _wears_device(population):
         return _size_worn(population, heights or DEVICE_GRID, masses or DEVICE_GRID)
     heights, masses = heights or GRID_HEIGHTS, masses or GRID_MASSES
-    h_grid = np.linspace(*population.height_range_m, heights)
-    m_grid = np.linspace(*population.mass_range_kg, masses)
+    m_grid, h_grid = _grid(population, heights, masses)
     m_max = population.mass_range_kg[1]
     rated_per_kg = {j: np.zeros(heights) for j in JOINTS}
     worst: dict[str, tuple[float, Governing]] = {}
@@ -211,7 +227,6 @@ def size(population: Population, heights: int | None = None, masses: int | None 
                 k = int(np.argmax(peaks))
                 if name not in worst or peaks[k] > worst[name][0]:
                     worst[name] = (float(peaks[k]), Governing(m_max, float(h_grid[k]), sex, *pace))
-    factor = population.rating.factor
     mass_part = "moments are linear in body mass, so the largest mass governs"
     if exact:
         height_part = (
@@ -224,17 +239,8 @@ def size(population: Population, heights: int | None = None, masses: int | None 
             "sex and pace is reported (grid search)"
         )
     method = f"{mass_part}; {height_part}; every sex and pace given is evaluated"
-    return PopulationAnswer(
-        peak_nm={n: worst[n][0] for n in JOINTS},
-        rated_peak_torque_nm={n: worst[n][0] * factor for n in JOINTS},
-        governing={n: worst[n][1] for n in JOINTS},
-        method=method,
-        masses_kg=m_grid,
-        heights_m=h_grid,
-        rated_nm={n: m_grid[:, None] * rated_per_kg[n][None, :] for n in JOINTS},
-        rated_per_kg_nm=rated_per_kg,
-        exact=exact,
-    )
+    rated_nm = {n: m_grid[:, None] * rated_per_kg[n][None, :] for n in JOINTS}
+    return _answer(population, worst, (m_grid, h_grid), rated_nm, method, per_kg=rated_per_kg, exact=exact)
 
 
 def _size_worn(population: Population, heights: int, masses: int) -> PopulationAnswer:
@@ -246,8 +252,7 @@ def _size_worn(population: Population, heights: int, masses: int) -> PopulationA
             f"masses x heights per sex ({heights * masses} asked): take a coarser grid, e.g. "
             f"{DEVICE_GRID} x {DEVICE_GRID}",
         )
-    h_grid = np.linspace(*population.height_range_m, heights)
-    m_grid = np.linspace(*population.mass_range_kg, masses)
+    m_grid, h_grid = _grid(population, heights, masses)
     durations = np.array(population.paces, dtype=float).reshape(-1, 2)
     peaks = np.zeros((masses, heights, len(JOINTS)))  # worst of sexes and paces
     worst: dict[str, tuple[float, Governing]] = {}
@@ -269,36 +274,21 @@ def _size_worn(population: Population, heights: int, masses: int) -> PopulationA
         "proportional to body mass, and the postures move with it), so the worst grid patient "
         "is reported; exact on the grid, with no proof that a corner governs between its points"
     )
-    return PopulationAnswer(
-        peak_nm={n: worst[n][0] for n in JOINTS},
-        rated_peak_torque_nm={n: worst[n][0] * factor for n in JOINTS},
-        governing={n: worst[n][1] for n in JOINTS},
-        method=method,
-        masses_kg=m_grid,
-        heights_m=h_grid,
-        rated_nm={n: peaks[:, :, j] * factor for j, n in enumerate(JOINTS)},
-        rated_per_kg_nm=None,
-        exact=False,
-    )
+    rated_nm = {n: peaks[:, :, j] * factor for j, n in enumerate(JOINTS)}
+    return _answer(population, worst, (m_grid, h_grid), rated_nm, method, per_kg=None, exact=False)
 
 
 @dataclass(frozen=True)
 class Exhaustive:
-    """Every patient of a population grid estimated, worst case per joint.
+    """Every patient of a population grid estimated, worst case per joint."""
 
-    Attributes
-    ----------
-    patients : int
-        How many were estimated (masses x heights x sexes x paces).
-    peak_nm, rated_peak_torque_nm : dict of str to float
-        Per joint, the largest need (both legs) and its actuator rating. [N*m]
-    governing : dict of str to Governing
-        Per joint, whose need it is.
-    """
-
+    #: How many were estimated (masses x heights x sexes x paces).
     patients: int
+    #: Per joint, the largest need (both legs). [N*m]
     peak_nm: dict[str, float]
+    #: Per joint, that need's actuator rating. [N*m]
     rated_peak_torque_nm: dict[str, float]
+    #: Per joint, whose need it is.
     governing: dict[str, Governing]
 
 
@@ -315,8 +305,7 @@ def exhaustive(population: Population, heights: int, masses: int) -> Exhaustive:
     is a full :func:`~estimator.estimate.compute.estimate_many` estimate of their own (its
     closed-form law included), some 0.1 s each: the check on :func:`size`'s summaries.
     """
-    h_grid = np.linspace(*population.height_range_m, heights)
-    m_grid = np.linspace(*population.mass_range_kg, masses)
+    m_grid, h_grid = _grid(population, heights, masses)
     mass, height = (a.reshape(-1) for a in np.meshgrid(m_grid, h_grid, indexing="ij"))
     worst: dict[str, tuple[float, float, Governing]] = {}
     count = 0
