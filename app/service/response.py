@@ -210,20 +210,19 @@ def profile_document(result: Estimate) -> Document:
     }
 
 
-#: The contract's name of each sensitivity parameter, e.g. "thigh.com_from_hip_m".
-_SENSITIVITY_NAMES: Final = {(seg, name): f"{seg}.{contract_name(seg, name)}" for seg, name in PARAMETERS}
+#: The contract's name of each sensitivity parameter, e.g. "thigh.com_from_hip_m", in PARAMETERS' order.
+_SENSITIVITY_NAMES: Final = tuple(f"{seg}.{contract_name(seg, name)}" for seg, name in PARAMETERS)
 
 
 def _sensitivity(result: Estimate) -> Document:
     sens = result.sensitivity
-    names = [_SENSITIVITY_NAMES[key] for key in sens.segments]
-    by_joint = np.array(list(sens.segments.values())).T.tolist()  # (3 joints, parameters)
+    by_joint = sens.segment_table.tolist()  # (3 joints, parameters)
     mass, height = sens.body_mass_nm_per_kg.tolist(), sens.height_nm_per_m.tolist()
     return {
         joint: {
             "body_mass_nm_per_kg": mass[j],
             "height_nm_per_m": height[j],
-            "segments": dict(zip(names, by_joint[j], strict=True)),
+            "segments": dict(zip(_SENSITIVITY_NAMES, by_joint[j], strict=True)),
         }
         for j, joint in enumerate(JOINTS)
     }

@@ -388,7 +388,7 @@ class CohortEstimate:
             ratings={name: rate(need, self.rating) for name, need in joints.items()},
             closed_form=ClosedForm(
                 law=self.law,
-                peak_nm={name: float(self.law_peak_nm[k, j]) for j, name in enumerate(JOINTS)},
+                peak_nm=dict(zip(JOINTS, self.law_peak_nm[k].tolist(), strict=True)),
                 max_relative_error=law_error,
             ),
             balance=balance,

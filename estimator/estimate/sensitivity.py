@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, fields, replace
-from functools import lru_cache
+from functools import cached_property, lru_cache
 from typing import Final
 
 import numpy as np
@@ -59,14 +59,19 @@ class Sensitivity:
         d peak / d body mass, table proportions kept. [N*m/kg]
     height_nm_per_m : ndarray (3,)
         d peak / d height, table proportions kept. [N*m/m]
-    segments : dict of (segment, field) to ndarray (3,)
-        d peak / d segment value, others held; shank and thigh per leg, both legs changed
-        together. [N*m per kg, per m, per kg*m^2]
+    segment_table : ndarray (3, 12)
+        d peak / d segment value per joint, in the order of :data:`PARAMETERS`, others held;
+        shank and thigh per leg, both legs changed together. [N*m per kg, per m, per kg*m^2]
     """
 
     body_mass_nm_per_kg: FloatArray
     height_nm_per_m: FloatArray
-    segments: dict[tuple[str, str], FloatArray]
+    segment_table: FloatArray
+
+    @cached_property
+    def segments(self) -> dict[tuple[str, str], FloatArray]:
+        """:attr:`segment_table` by (segment, field), each (3,): the columns, not copies."""
+        return dict(zip(PARAMETERS, self.segment_table.T, strict=True))
 
 
 def _perturbed(unit: Body, segment: str, name: str, factor: float) -> Body:
@@ -119,7 +124,7 @@ class CohortSensitivity:
         return Sensitivity(
             body_mass_nm_per_kg=self.body_mass_nm_per_kg[i],
             height_nm_per_m=self.height_nm_per_m[i],
-            segments=dict(zip(PARAMETERS, self.segments[i].T, strict=True)),
+            segment_table=self.segments[i],
         )
 
 
@@ -334,7 +339,7 @@ def fixed_motion_sensitivity(
             else (peaks[mass_pair] - peaks[mass_pair + 1]) / (2.0 * h * mass_kg)
         ),
         height_nm_per_m=(peaks[0] - peaks[1]) / (2.0 * h * height_m),
-        segments=derivative,
+        segment_table=np.stack(list(derivative.values()), axis=1),
     )
 
 
