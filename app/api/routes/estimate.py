@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from contextlib import nullcontext
+from functools import lru_cache
 from typing import Annotated, Any, Literal
 
 from fastapi import APIRouter, Depends, File, Form, HTTPException, Request, Response, UploadFile
@@ -32,8 +33,12 @@ from estimator.recorded.smoothing import DEFAULT_CUTOFF_HZ
 router = APIRouter(tags=["estimate"])
 
 
+@lru_cache(maxsize=64)
 def _preferred(accept: str) -> str | None:
-    """Return "application/json" or "text/csv", whichever ``accept`` prefers; None if neither."""
+    """Return "application/json" or "text/csv", whichever ``accept`` prefers; None if neither.
+
+    Cached: a client sends the same Accept header with every request, so each is parsed once.
+    """
     best, best_q = None, 0.0
     for part in (accept or "*/*").split(","):
         media, *params = (p.strip() for p in part.split(";"))
