@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, fields, replace
-from functools import lru_cache
+from functools import cached_property, lru_cache
 from typing import Final
 
 import numpy as np
@@ -57,9 +57,15 @@ class Sensitivity:
     body_mass_nm_per_kg: FloatArray
     #: d peak / d height, table proportions kept; ndarray (3,). [N*m/m]
     height_nm_per_m: FloatArray
-    #: d peak / d segment value, others held; shank and thigh per leg, both legs changed
-    #: together; dict of (segment, field) to ndarray (3,). [N*m per kg, per m, per kg*m^2]
-    segments: dict[tuple[str, str], FloatArray]
+    #: d peak / d segment value per joint, in the order of :data:`PARAMETERS`, others held;
+    #: shank and thigh per leg, both legs changed together; ndarray (3, 12).
+    #: [N*m per kg, per m, per kg*m^2]
+    segment_table: FloatArray
+
+    @cached_property
+    def segments(self) -> dict[tuple[str, str], FloatArray]:
+        """:attr:`segment_table` by (segment, field), each (3,): the columns, not copies."""
+        return dict(zip(PARAMETERS, self.segment_table.T, strict=True))
 
 
 def _perturbed(unit: Body, segment: str, name: str, factor: float) -> Body:
@@ -108,7 +114,7 @@ class CohortSensitivity:
         return Sensitivity(
             body_mass_nm_per_kg=self.body_mass_nm_per_kg[i],
             height_nm_per_m=self.height_nm_per_m[i],
-            segments=dict(zip(PARAMETERS, self.segments[i].T, strict=True)),
+            segment_table=self.segments[i],
         )
 
 
@@ -323,7 +329,7 @@ def fixed_motion_sensitivity(
             else (peaks[mass_pair] - peaks[mass_pair + 1]) / (2.0 * h * mass_kg)
         ),
         height_nm_per_m=(peaks[0] - peaks[1]) / (2.0 * h * height_m),
-        segments=derivative,
+        segment_table=np.stack(list(derivative.values()), axis=1),
     )
 
 
