@@ -28,7 +28,7 @@ from typing import Any, Final
 
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
-from app.contract.problems import MEDIA_TYPE, Problem, http_problem
+from app.contract.problems import MEDIA_TYPE, Problem, http_problem, problem_of
 
 ACCESS_LOG: Final = logging.getLogger("sts_torque.access")
 #: What a POST body must be unless a path says otherwise.
@@ -49,31 +49,19 @@ class BodyTooSlowError(Exception):
 
 def too_slow(seconds: float) -> Problem:
     """Return the 408 problem for bodies slower than ``seconds``."""
-    return Problem(
-        type="urn:sts-torque:problem:too-slow",
-        title="The request body came too slowly",
-        status=408,
-        detail=f"Send the whole request body within {seconds:g} s of the request line.",
-    )
+    detail = f"Send the whole request body within {seconds:g} s of the request line."
+    return problem_of("too-slow", 408, detail, title="The request body came too slowly")
 
 
 def too_large(limit: int) -> Problem:
     """Return the 413 problem for bodies over ``limit`` bytes."""
-    return Problem(
-        type="urn:sts-torque:problem:too-large",
-        title="The request is too large",
-        status=413,
-        detail=f"Request bodies are limited to {limit} bytes; send fewer patients per batch.",
-    )
+    detail = f"Request bodies are limited to {limit} bytes; send fewer patients per batch."
+    return problem_of("too-large", 413, detail)
 
 
 def _unsupported(media: str, allowed: tuple[str, ...]) -> Problem:
-    return Problem(
-        type="urn:sts-torque:problem:unsupported-media-type",
-        title="Unsupported media type",
-        status=415,
-        detail=f"Send the body as {' or '.join(allowed)} (Content-Type was {media or 'missing'}).",
-    )
+    detail = f"Send the body as {' or '.join(allowed)} (Content-Type was {media or 'missing'})."
+    return problem_of("unsupported-media-type", 415, detail)
 
 
 def _header(scope: Scope, name: bytes) -> str:

@@ -17,9 +17,8 @@ from estimator.errors import InputError
 from estimator.mechanics.engine import EngineUnavailableError
 
 MEDIA_TYPE: Final = "application/problem+json"
-INVALID_TYPE: Final = "urn:sts-torque:problem:invalid-request"
-ENGINE_TYPE: Final = "urn:sts-torque:problem:engine-unavailable"
-TOO_LARGE_TYPE: Final = "urn:sts-torque:problem:too-large"
+#: A problem's type is this URN followed by its kind ("invalid-request", "too-large", ...).
+TYPE_PREFIX: Final = "urn:sts-torque:problem:"
 Model = TypeVar("Model", bound=BaseModel)
 
 
@@ -117,13 +116,8 @@ def parsed_json(text: str | bytes, field: str = "(body)") -> Any:
 def invalid(errors: list[FieldProblem], status: int = 422) -> Problem:
     """Return the problem for a request refused field by field."""
     fields = ", ".join(e.field for e in errors)
-    return Problem(
-        type=INVALID_TYPE,
-        title="The request is not valid",
-        status=status,
-        detail=f"Fix these fields and send it again: {fields}.",
-        errors=errors,
-    )
+    detail = f"Fix these fields and send it again: {fields}."
+    return problem_of("invalid-request", status, detail, title="The request is not valid", errors=errors)
 
 
 def from_input_error(exc: InputError) -> Problem:
@@ -133,11 +127,11 @@ def from_input_error(exc: InputError) -> Problem:
 
 def from_engine_unavailable(exc: EngineUnavailableError) -> Problem:
     """Return the problem for a cross-check this server cannot run (501)."""
-    return Problem(
-        type=ENGINE_TYPE,
+    return problem_of(
+        "engine-unavailable",
+        501,
+        f"{exc} Send the request with cross_check false, or install 'pin'.",
         title="The cross-check engine is not installed",
-        status=501,
-        detail=f"{exc} Send the request with cross_check false, or install 'pin'.",
         errors=[FieldProblem(field="cross_check", message=str(exc))],
     )
 
@@ -154,27 +148,41 @@ _TITLES: Final[Mapping[int, str]] = {
 }
 
 
+def _title(status: int) -> str:
+    return _TITLES.get(status, "Error")
+
+
+def problem_of(
+    kind: str,
+    status: int,
+    detail: str,
+    *,
+    title: str | None = None,
+    errors: list[FieldProblem] | None = None,
+) -> Problem:
+    """Return the problem of type ``urn:sts-torque:problem:<kind>``, every error shape's one source.
+
+    ``title`` defaults to the status's own words ("Error" for a status without them).
+    """
+    return Problem(
+        type=f"{TYPE_PREFIX}{kind}",
+        title=title or _title(status),
+        status=status,
+        detail=detail,
+        errors=errors or [],
+    )
+
+
 def file_too_large(part: str, limit_bytes: int) -> Problem:
     """Return the 413 problem for an uploaded file (form part ``part``) over ``limit_bytes``."""
     size = f"{limit_bytes / 1e6:g} MB"
-    return Problem(
-        type=TOO_LARGE_TYPE,
-        title=_TITLES[413],
-        status=413,
-        detail=f"The {part} part is larger than {size}: send a shorter file.",
-        errors=[FieldProblem(field=part, message=f"at most {size}")],
-    )
+    detail = f"The {part} part is larger than {size}: send a shorter file."
+    return problem_of("too-large", 413, detail, errors=[FieldProblem(field=part, message=f"at most {size}")])
 
 
 def http_problem(status: int, detail: str) -> Problem:
     """Return the problem for a plain HTTP error (401, 404, 405, 406, ...)."""
-    title = _TITLES.get(status, "Error")
-    return Problem(
-        type=f"urn:sts-torque:problem:http-{status}",
-        title=title,
-        status=status,
-        detail=detail or title,
-    )
+    return problem_of(f"http-{status}", status, detail or _title(status))
 
 
 class ProblemError(Exception):
