@@ -8,6 +8,7 @@ from pydantic import BaseModel
 
 from app.contract.problems import MEDIA_TYPE, Problem
 from app.contract.sizing import MotorCsvRequest
+from app.heavy import HeavyTurn
 
 #: Models the document defines though no route takes them as its JSON body: the problem
 #: shape, and the JSON text sent as a part of an upload.
@@ -34,6 +35,16 @@ BUSY_RESPONSE: Final = problem(
     "Busy: as many heavy requests as the server takes are running and waiting; nothing was "
     "computed. Send it again after the seconds of the Retry-After header."
 )
+
+
+def heavy(responses: dict[int | str, dict[str, Any]] | None = None) -> dict[str, Any]:
+    """Return the route arguments of a route that waits for a heavy-work turn.
+
+    The turn (:data:`app.heavy.HeavyTurn`) and the 503 it may answer go together, after the
+    route's own ``responses``.
+    """
+    return {"responses": {**(responses or {}), 503: BUSY_RESPONSE}, "dependencies": [HeavyTurn]}
+
 
 #: Problem responses every API route can give.
 COMMON_PROBLEMS: Final[dict[int | str, dict[str, Any]]] = {

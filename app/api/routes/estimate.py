@@ -10,11 +10,11 @@ from fastapi import APIRouter, Depends, File, Form, HTTPException, Request, Resp
 from fastapi.concurrency import run_in_threadpool
 
 from app.api.coalescer import Coalescer
-from app.api.responses import BUSY_RESPONSE, json_text, problem
+from app.api.responses import BUSY_RESPONSE, heavy, json_text, problem
 from app.api.uploads import json_part, text_file
 from app.contract.estimate import BatchItem, BatchRequest, BatchResponse, EstimateRequest, EstimateResponse
 from app.contract.problems import Problem, ProblemError, from_input_error, validated
-from app.heavy import LARGE_BATCH, HeavyTurn, turn
+from app.heavy import LARGE_BATCH, turn
 from app.service.estimate import (
     Processing,
     finish,
@@ -217,10 +217,8 @@ BackwardPart = Annotated[
 
 @router.post(
     "/estimate/recorded",
-    response_model=EstimateResponse,
     summary="Moments and ratings for a patient's own recorded rise",
-    responses={503: BUSY_RESPONSE},
-    dependencies=[HeavyTurn],
+    **heavy(),
 )
 def estimate_recorded_route(
     request: RequestPart,

@@ -22,12 +22,7 @@ CONTRACT_VERSION: Final = "1"
 router = APIRouter()
 
 
-@router.get(
-    "/anthropometry",
-    response_model=SegmentsOut,
-    tags=["model"],
-    summary="The segments the model assumes for a patient",
-)
+@router.get("/anthropometry", tags=["model"], summary="The segments the model assumes for a patient")
 def anthropometry(query: Annotated[AnthropometryQuery, Query()]) -> SegmentsOut:
     """Return the table's shank, thigh, HAT (per leg for shank and thigh) and foot."""
     return segments_of(query)
@@ -55,7 +50,7 @@ for _fmt in EXPORTS:
     _export_route(_fmt)
 
 
-@router.get("/version", response_model=VersionOut, tags=["service"], summary="Versions")
+@router.get("/version", tags=["service"], summary="Versions")
 def version_info() -> VersionOut:
     """Return the product, contract, model and engine versions."""
     info = engine_info()

@@ -4,9 +4,8 @@ from __future__ import annotations
 
 from fastapi import APIRouter
 
-from app.api.responses import BUSY_RESPONSE, problem
+from app.api.responses import heavy, problem
 from app.contract.simulate import SimulateRequest, SimulateResponse
-from app.heavy import HeavyTurn
 from app.service.simulate import run_simulation
 
 router = APIRouter(tags=["simulate"])
@@ -14,10 +13,8 @@ router = APIRouter(tags=["simulate"])
 
 @router.post(
     "/simulate",
-    response_model=SimulateResponse,
     summary="Simulate the rise with these motors and this controller",
-    responses={501: problem("A server without the Pinocchio engine."), 503: BUSY_RESPONSE},
-    dependencies=[HeavyTurn],
+    **heavy({501: problem("A server without the Pinocchio engine.")}),
 )
 def simulate_route(body: SimulateRequest) -> SimulateResponse:
     """Return the verdict, tracking and torques of the rise simulated on Pinocchio's forward dynamics.

@@ -6,7 +6,7 @@ from typing import Annotated
 
 from fastapi import APIRouter, Depends, File, Form, UploadFile
 
-from app.api.responses import BUSY_RESPONSE, json_text
+from app.api.responses import heavy, json_text
 from app.api.uploads import json_part, text_file
 from app.contract.problems import ProblemError, invalid
 from app.contract.sizing import (
@@ -18,46 +18,31 @@ from app.contract.sizing import (
     SweepRequest,
     SweepResponse,
 )
-from app.heavy import HeavyTurn
 from app.service.sizing import MOTOR_CSV_FORMAT, motor_check, motors_from_csv, population, sweep
 from app.settings import Settings, app_settings
 
 router = APIRouter(tags=["sizing"])
 
 
-@router.post("/sweep", response_model=SweepResponse, summary="Peaks against body mass or height")
+@router.post("/sweep", summary="Peaks against body mass or height")
 def sweep_route(body: SweepRequest) -> SweepResponse:
     """Return each joint's peak with body mass or height swept, everything else fixed."""
     return sweep(body)
 
 
-@router.post(
-    "/population",
-    response_model=PopulationResponse,
-    summary="The rating that covers every patient in a range",
-    responses={503: BUSY_RESPONSE},
-    dependencies=[HeavyTurn],
-)
+@router.post("/population", summary="The rating that covers every patient in a range", **heavy())
 def population_route(body: PopulationRequest) -> PopulationResponse:
     """Return per joint the rating covering everyone in the ranges, who sets it and how it was found."""
     return population(body)
 
 
-@router.post(
-    "/motor-check",
-    response_model=MotorCheckResponse,
-    summary="Candidate motors against a patient's rise and duty cycle",
-)
+@router.post("/motor-check", summary="Candidate motors against a patient's rise and duty cycle")
 def motor_check_route(body: MotorCheckRequest) -> MotorCheckResponse:
     """Return each candidate's pass or fail per joint with margins, and the smallest that passes."""
     return motor_check(body)
 
 
-@router.post(
-    "/motor-check/csv",
-    response_model=MotorCheckResponse,
-    summary="Candidate motors from an uploaded CSV",
-)
+@router.post("/motor-check/csv", summary="Candidate motors from an uploaded CSV")
 def motor_check_csv(
     request: Annotated[
         str, Form(description="MotorCsvRequest as JSON text.", json_schema_extra=json_text(MotorCsvRequest))
