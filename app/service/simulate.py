@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import asdict, replace
 from typing import Any
 
 import numpy as np
@@ -26,16 +27,13 @@ def _motor_in(m: Motor) -> MotorIn:
     beyond the need may put the rated top speed past the largest allowed).
     """
     peak = max(m.peak_torque_nm, 1e-4)
-    return MotorIn(
-        name=m.name,
+    inside = replace(
+        m,
         continuous_torque_nm=min(max(m.continuous_torque_nm, 1e-4), peak),
         peak_torque_nm=peak,
         max_speed_rpm=min(max(m.max_speed_rpm, 1.0), 100_000.0),
-        gear_ratio=m.gear_ratio,
-        gear_efficiency=m.gear_efficiency,
-        rotor_inertia_kg_m2=m.rotor_inertia_kg_m2,
-        max_power_w=m.max_power_w,
     )
+    return MotorIn(**asdict(inside))
 
 
 def rated_motors(req: EstimateRequest) -> MotorsIn:

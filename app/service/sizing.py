@@ -150,17 +150,8 @@ def population(req: PopulationRequest) -> PopulationResponse:
 
 
 def to_motor(m: MotorIn) -> Motor:
-    """Return the domain motor of a contract motor."""
-    return Motor(
-        name=m.name,
-        continuous_torque_nm=m.continuous_torque_nm,
-        peak_torque_nm=m.peak_torque_nm,
-        max_speed_rpm=m.max_speed_rpm,
-        gear_ratio=m.gear_ratio,
-        gear_efficiency=m.gear_efficiency,
-        rotor_inertia_kg_m2=m.rotor_inertia_kg_m2,
-        max_power_w=m.max_power_w,
-    )
+    """Return the domain motor of a contract motor: the contract's fields are the domain's."""
+    return Motor(**m.model_dump())
 
 
 def _duty(d: DutyCycleIn) -> DutyCycle:

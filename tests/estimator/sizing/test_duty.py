@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import fields, replace
 
 import numpy as np
 import pytest
 
-from app.service.sizing import motors_from_csv
+from app.contract.sizing import MotorIn
+from app.service.sizing import motors_from_csv, to_motor
 from estimator.errors import InputError
 from estimator.estimate.compute import Estimate, estimate
 from estimator.estimate.inputs import EstimateInput
@@ -176,6 +177,16 @@ def test_csv_rows_refused_line_by_line() -> None:
     assert "missing continuous_torque_nm" in header[0].message
     assert "unknown torque" in header[0].message
     assert motors_from_csv("")[1][0].field in ("file", "file.line_1")
+
+
+def test_the_contract_motor_is_the_domain_motor_field_for_field() -> None:
+    # to_motor, and the simulation's rated motors the other way, convert by field name.
+    assert list(MotorIn.model_fields) == [f.name for f in fields(Motor)]
+    motor = MotorIn(
+        name="EC45", continuous_torque_nm=0.3, peak_torque_nm=2.5, max_speed_rpm=6000.0, gear_ratio=100.0
+    )
+    assert to_motor(motor) == Motor("EC45", 0.3, 2.5, 6000.0, 100.0, 0.9, 0.0, None)
+    assert to_motor(motor.model_copy(update={"max_power_w": 200.0})).max_power_w == 200.0
 
 
 def test_the_duty_cycle_carries_the_device(result: Estimate) -> None:
