@@ -8,11 +8,12 @@ resolved (``model.device``, with its masses) and the three links the dynamics ra
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any, Literal
+from typing import TYPE_CHECKING, Literal
 
-from pydantic import Field, create_model
+from pydantic import Field
 
 from app.contract.base import _Out, _Strict
+from app.contract.segments import link_model
 from estimator.device import KINDS, LEGS, PART_SEGMENTS
 
 # The names the device registry holds, as Literals (as app.contract.estimate does for the
@@ -97,37 +98,20 @@ class DeviceOut(DeviceIn):
     )
 
 
-def _link(name: str, doc: str, com: str, com_description: str) -> type[_Out]:
-    """Return the model of one chain link: mass, length, centre of mass and inertia, in that order."""
-    fields: dict[str, Any] = {
-        "mass_kg": (float, Field(description="Both legs for shank and thigh [kg].")),
-        "length_m": (float, Field(description="Joint to joint (HAT: hip to vertex) [m].")),
-        com: (float, Field(description=com_description)),
-        "inertia_kg_m2": (
-            float,
-            Field(description="About the link's centre of mass, sagittal axis [kg*m^2]."),
-        ),
-    }
-    return create_model(name, __base__=_Out, __doc__=doc, **fields)
-
-
 if TYPE_CHECKING:
     ShankLinkOut = _Out
     ThighLinkOut = _Out
     HatLinkOut = _Out
 else:
-    ShankLinkOut = _link(
-        "ShankLinkOut", "The lumped shank.", "com_from_knee_m", "Centre of mass below the knee [m]."
-    )
-    ThighLinkOut = _link(
-        "ThighLinkOut", "The lumped thigh.", "com_from_hip_m", "Centre of mass below the hip [m]."
-    )
-    HatLinkOut = _link(
-        "HatLinkOut",
-        "The HAT with any device parts on it.",
-        "com_from_hip_m",
-        "Centre of mass above the hip [m].",
-    )
+    #: What every link of the chain says of its values: both legs lumped, the device included.
+    _LUMPED = {
+        "mass": "Both legs for shank and thigh [kg].",
+        "length": "Joint to joint (HAT: hip to vertex) [m].",
+        "inertia": "About the link's centre of mass, sagittal axis [kg*m^2].",
+    }
+    ShankLinkOut = link_model("ShankLinkOut", "The lumped shank.", "shank", **_LUMPED)
+    ThighLinkOut = link_model("ThighLinkOut", "The lumped thigh.", "thigh", **_LUMPED)
+    HatLinkOut = link_model("HatLinkOut", "The HAT with any device parts on it.", "hat", **_LUMPED)
 
 
 class ChainOut(_Out):

@@ -1,12 +1,16 @@
 """The body's segments in the JSON contract: the overrides a request sends, the values answered.
 
 Shank and thigh are per leg, the foot per foot; a response's ``model.segments`` fits a
-request's ``segments`` as is.
+request's ``segments`` as is. A link's values (mass, length, centre of mass, inertia) make
+one shape, :func:`link_model`, for these segments and for the chain's links
+(:mod:`app.contract.device`).
 """
 
 from __future__ import annotations
 
-from pydantic import Field
+from typing import TYPE_CHECKING, Any, Final, Literal
+
+from pydantic import Field, create_model
 
 from app.contract.base import _Out, _Strict
 
@@ -85,31 +89,63 @@ class Segments(_Strict):
 # --------------------------------------------------------------------------- response
 
 
-class ShankOut(_Out):
-    """One shank (knee to lateral malleolus)."""
-
-    mass_kg: float = Field(description="Per leg [kg].")
-    length_m: float = Field(description="Knee to ankle joint centre [m].")
-    com_from_knee_m: float = Field(description="Centre of mass below the knee [m].")
-    inertia_kg_m2: float = Field(description="Per leg, about the CoM, sagittal axis [kg*m^2].")
-
-
-class ThighOut(_Out):
-    """One thigh (hip to knee joint centre)."""
-
-    mass_kg: float = Field(description="Per leg [kg].")
-    length_m: float = Field(description="Hip to knee joint centre [m].")
-    com_from_hip_m: float = Field(description="Centre of mass below the hip [m].")
-    inertia_kg_m2: float = Field(description="Per leg, about the CoM, sagittal axis [kg*m^2].")
+Link = Literal["shank", "thigh", "hat"]
+#: Each link's centre of mass: the field that holds it, and its words.
+COM: Final[dict[Link, tuple[str, str]]] = {
+    "shank": ("com_from_knee_m", "Centre of mass below the knee [m]."),
+    "thigh": ("com_from_hip_m", "Centre of mass below the hip [m]."),
+    "hat": ("com_from_hip_m", "Centre of mass above the hip [m]."),
+}
 
 
-class HatOut(_Out):
-    """Head, arms (folded across the chest) and trunk."""
+def link_model(
+    name: str, doc: str, segment: Link, *, mass: str, length: str, inertia: str, com: str | None = None
+) -> type[_Out]:
+    """Return the model of one link's values: mass, length, centre of mass and inertia, in that order.
 
-    mass_kg: float = Field(description="Head, both arms and trunk [kg].")
-    length_m: float = Field(description="Hip to vertex [m].")
-    com_from_hip_m: float = Field(description="Centre of mass above the hip, along the trunk [m].")
-    inertia_kg_m2: float = Field(description="About the CoM, sagittal axis [kg*m^2].")
+    ``segment`` (shank, thigh or hat) names the centre-of-mass field (:data:`COM`); the other
+    arguments describe the fields, ``com`` where the centre's own words do not do.
+    """
+    com_field, com_description = COM[segment]
+    fields: dict[str, Any] = {
+        "mass_kg": (float, Field(description=mass)),
+        "length_m": (float, Field(description=length)),
+        com_field: (float, Field(description=com or com_description)),
+        "inertia_kg_m2": (float, Field(description=inertia)),
+    }
+    return create_model(name, __base__=_Out, __doc__=doc, **fields)
+
+
+# Built at import; mypy sees plain response models (code reads them as documents).
+if TYPE_CHECKING:
+    ShankOut = _Out
+    ThighOut = _Out
+    HatOut = _Out
+else:
+    _PER_LEG = {"mass": "Per leg [kg].", "inertia": "Per leg, about the CoM, sagittal axis [kg*m^2]."}
+    ShankOut = link_model(
+        "ShankOut",
+        "One shank (knee to lateral malleolus).",
+        "shank",
+        length="Knee to ankle joint centre [m].",
+        **_PER_LEG,
+    )
+    ThighOut = link_model(
+        "ThighOut",
+        "One thigh (hip to knee joint centre).",
+        "thigh",
+        length="Hip to knee joint centre [m].",
+        **_PER_LEG,
+    )
+    HatOut = link_model(
+        "HatOut",
+        "Head, arms (folded across the chest) and trunk.",
+        "hat",
+        mass="Head, both arms and trunk [kg].",
+        length="Hip to vertex [m].",
+        com="Centre of mass above the hip, along the trunk [m].",
+        inertia="About the CoM, sagittal axis [kg*m^2].",
+    )
 
 
 class FootOut(_Out):
