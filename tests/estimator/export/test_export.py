@@ -107,6 +107,26 @@ def _osim(tmp_path: Path, result: Estimate) -> tuple[Any, Path]:
     return opensim.Model(str(model_path)), motion_path
 
 
+def _opensim_moments(model: Any, state: Any, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
+    """Return OpenSim's inverse dynamics at each sample of ``q``, ``qd``, ``qdd``, in our signs."""
+    import opensim
+
+    solver = opensim.InverseDynamicsSolver(model)
+    coords = model.getCoordinateSet()
+    moments = np.empty_like(q)
+    for i in range(len(q)):
+        for k in range(3):
+            coords.get(k).setValue(state, float(q[i, k]), False)
+            coords.get(k).setSpeedValue(state, float(qd[i, k]))
+        model.realizeVelocity(state)
+        udot = opensim.Vector(3, 0.0)
+        for k in range(3):
+            udot.set(k, float(qdd[i, k]))
+        forces = solver.solve(state, udot)
+        moments[i] = [-forces.get(k) for k in range(3)]
+    return moments
+
+
 @pytest.mark.opensim
 def test_osim_model_loads_with_our_coordinates_and_gravity(tmp_path: Path, result: Estimate) -> None:
     model, _ = _osim(tmp_path, result)
@@ -134,22 +154,11 @@ def test_opensim_inverse_dynamics_on_the_motion_file_gives_our_moments(
     )
     motion = result.scenario.motion_at(times)
     np.testing.assert_allclose(angles, motion.q, atol=1e-11)  # the file's angles are the motion's
-    ours = joint_moments(result.scenario.chain, angles, motion.qd, motion.qdd)
-    solver = opensim.InverseDynamicsSolver(model)
-    coords = model.getCoordinateSet()
-    worst = 0.0
-    for i in range(0, len(times), 25):
-        for k in range(3):
-            coords.get(k).setValue(state, float(angles[i, k]), False)
-            coords.get(k).setSpeedValue(state, float(motion.qd[i, k]))
-        model.realizeVelocity(state)
-        udot = opensim.Vector(3, 0.0)
-        for k in range(3):
-            udot.set(k, float(motion.qdd[i, k]))
-        forces = solver.solve(state, udot)
-        theirs = -np.array([forces.get(k) for k in range(3)])
-        worst = max(worst, float(np.abs(theirs - ours[i]).max() / np.abs(ours[i]).max()))
-    assert worst < 1e-6
+    every = slice(None, None, 25)
+    ours = joint_moments(result.scenario.chain, angles, motion.qd, motion.qdd)[every]
+    theirs = _opensim_moments(model, state, angles[every], motion.qd[every], motion.qdd[every])
+    worst = np.abs(theirs - ours).max(axis=1) / np.abs(ours).max(axis=1)  # per sample, its largest
+    assert worst.max() < 1e-6
 
 
 @pytest.mark.opensim
@@ -276,8 +285,6 @@ def test_urdf_with_a_device_has_the_worn_mass_and_moments(wearing: Estimate) -> 
 
 @pytest.mark.opensim
 def test_osim_with_a_device_has_the_worn_mass_and_moments(tmp_path: Path, wearing: Estimate) -> None:
-    import opensim
-
     worn = wearing.scenario.worn
     assert worn is not None
     model, _ = _osim(tmp_path, wearing)
@@ -285,22 +292,9 @@ def test_osim_with_a_device_has_the_worn_mass_and_moments(tmp_path: Path, wearin
     assert model.getNumCoordinates() == 3
     assert model.getTotalMass(state) == pytest.approx(worn.body.link_mass_kg, rel=1e-13)
     q, qd, qdd, _ = _all_samples(wearing)
-    ours = _worn_moments(wearing, q, qd, qdd)
-    solver = opensim.InverseDynamicsSolver(model)
-    coords = model.getCoordinateSet()
-    worst = 0.0
-    for i in range(0, len(q), 50):
-        for k in range(3):
-            coords.get(k).setValue(state, float(q[i, k]), False)
-            coords.get(k).setSpeedValue(state, float(qd[i, k]))
-        model.realizeVelocity(state)
-        udot = opensim.Vector(3, 0.0)
-        for k in range(3):
-            udot.set(k, float(qdd[i, k]))
-        forces = solver.solve(state, udot)
-        theirs = -np.array([forces.get(k) for k in range(3)])
-        worst = max(worst, float(np.abs(theirs - ours[i]).max()))
-    assert worst < 1e-9
+    every = slice(None, None, 50)
+    ours = _worn_moments(wearing, q, qd, qdd)[every]
+    assert np.abs(_opensim_moments(model, state, q[every], qd[every], qdd[every]) - ours).max() < 1e-9
 
 
 def test_mot_file_layout(result: Estimate) -> None:
