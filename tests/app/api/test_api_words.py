@@ -81,6 +81,14 @@ def assert_own_words(problem: dict[str, Any]) -> None:
     assert spoken == []
 
 
+def assert_refuses(problem: dict[str, Any], field: str, words: list[str]) -> None:
+    """Assert ``problem`` refuses ``field`` alone, in our words, its message holding each of ``words``."""
+    assert_own_words(problem)
+    assert [e["field"] for e in problem["errors"]] == [field]
+    message = problem["errors"][0]["message"]
+    assert [w for w in words if w not in message] == [], message
+
+
 def _with(base: dict[str, Any], **changes: Any) -> dict[str, Any]:
     return {**base, **changes}
 
@@ -94,288 +102,188 @@ POPULATION = {"body_mass_kg": {"min": 50, "max": 100}, "height_m": {"min": 1.5, 
 MOTOR_CHECK = {"request": DEFAULT, "duty_cycle": DUTY, "motors": [MOTOR]}
 SIMULATE = {"request": DEFAULT}
 
+
+def _motor(**changes: Any) -> dict[str, Any]:
+    """Return the motor check of one motor, MOTOR with ``changes``."""
+    return _with(MOTOR_CHECK, motors=[{**MOTOR, **changes}])
+
+
+def _at(path: str, *cases: tuple[Any, str, list[str]]) -> list[tuple[str, Any, str, list[str]]]:
+    """Return ``cases`` sent to ``path``: each a JSON body, the field refused and words its message holds."""
+    return [(path, *case) for case in cases]
+
+
 #: (path, JSON body, the field refused, words its message must hold: the field's name first).
 JSON_CASES = [
-    (
+    *_at(
         "/api/v1/estimate",
-        _with(DEFAULT, rating={"assist_fraction": 90}),
-        "rating.assist_fraction",
-        ["assist_fraction", "fraction", "above 0 and at most 1", "0.9"],
+        (
+            _with(DEFAULT, rating={"assist_fraction": 90}),
+            "rating.assist_fraction",
+            ["assist_fraction", "fraction", "above 0 and at most 1", "0.9"],
+        ),
+        (
+            _with(DEFAULT, rating={"gear_efficiency": 90}),
+            "rating.gear_efficiency",
+            ["gear_efficiency", "fraction", "from 0.05 to 1", "0.9"],
+        ),
+        (_with(DEFAULT, rating={"leg_share": 0}), "rating.leg_share", ["leg_share", "fraction", "above 0"]),
+        (
+            _with(DEFAULT, rating={"safety_factor": 0.5}),
+            "rating.safety_factor",
+            ["safety_factor", "from 1 to 10"],
+        ),
+        (_with(DEFAULT, rating={"gear_ratio": 0}), "rating.gear_ratio", ["gear_ratio", "from 1 to 10000"]),
+        (_patient(body_mass_kg=-1), "patient.body_mass_kg", ["body_mass_kg", "from 10 to 350 kg"]),
+        (_patient(body_mass_kg=400), "patient.body_mass_kg", ["body_mass_kg", "from 10 to 350 kg"]),
+        (_patient(height_m=175), "patient.height_m", ["height_m", "from 0.8 to 2.5 m"]),
+        (_patient(height_m="1.75"), "patient.height_m", ["height_m", "a number", "from 0.8 to 2.5 m"]),
+        (_patient(sex="m"), "patient.sex", ["sex", "female", "male"]),
+        (
+            _patient(anthropometry="dempster"),
+            "patient.anthropometry",
+            ["anthropometry", "de_leva_1996", "winter_2009"],
+        ),
+        ({"patient": {"body_mass_kg": 75, "height_m": 1.75}}, "patient.sex", ["sex", "required"]),
+        ({}, "patient", ["patient", "required"]),
+        (_with(DEFAULT, colour="red"), "colour", ["colour", "not a field", "patient", "rating"]),
+        (_patient(age=40), "patient.age", ["age", "not a field of patient", "body_mass_kg"]),
+        (
+            _with(DEFAULT, motion={"seated": {"knee_flexion_deg": 200}}),
+            "motion.seated.knee_flexion_deg",
+            ["knee_flexion_deg", "from -10 to 160 degrees"],
+        ),
+        (
+            _with(DEFAULT, motion={"seat_off_hip_flexion_deg": 181}),
+            "motion.seat_off_hip_flexion_deg",
+            ["seat_off_hip_flexion_deg", "from -30 to 180 degrees"],
+        ),
+        (
+            _with(DEFAULT, motion={"seat_height_m": 0.1}),
+            "motion.seat_height_m",
+            ["seat_height_m", "from 0.2 to 1.2 m"],
+        ),
+        (
+            _with(DEFAULT, motion={"phase2_duration_s": 100}),
+            "motion.phase2_duration_s",
+            ["phase2_duration_s", "from 0.1 to 60 s"],
+        ),
+        (
+            _with(DEFAULT, motion={"trajectory": "fast"}),
+            "motion.trajectory",
+            ["trajectory", "balanced", "joint_minimum_jerk"],
+        ),
+        (_with(DEFAULT, motion=[]), "motion", ["motion", "JSON object"]),
+        (
+            _with(DEFAULT, segments={"shank": {"mass_kg": 0}}),
+            "segments.shank.mass_kg",
+            ["mass_kg", "above 0 and at most 300 kg"],
+        ),
+        (
+            _with(DEFAULT, segments={"hat": {"inertia_kg_m2": -1}}),
+            "segments.hat.inertia_kg_m2",
+            ["inertia_kg_m2", "kg·m²"],
+        ),
+        (
+            _with(DEFAULT, segments={"foot": {"heel_m": 1}}),
+            "segments.foot.heel_m",
+            ["heel_m", "from -0.5 to 0.5 m"],
+        ),
+        (_with(DEFAULT, include_profile="yes"), "include_profile", ["include_profile", "true or false"]),
+        ([], "(body)", ["body", "JSON object"]),
     ),
-    (
-        "/api/v1/estimate",
-        _with(DEFAULT, rating={"gear_efficiency": 90}),
-        "rating.gear_efficiency",
-        ["gear_efficiency", "fraction", "from 0.05 to 1", "0.9"],
+    *_at(
+        "/api/v1/export/urdf",
+        (_patient(height_m=3), "patient.height_m", ["height_m", "from 0.8 to 2.5 m"]),
     ),
-    (
-        "/api/v1/estimate",
-        _with(DEFAULT, rating={"leg_share": 0}),
-        "rating.leg_share",
-        ["leg_share", "fraction", "above 0"],
-    ),
-    (
-        "/api/v1/estimate",
-        _with(DEFAULT, rating={"safety_factor": 0.5}),
-        "rating.safety_factor",
-        ["safety_factor", "from 1 to 10"],
-    ),
-    (
-        "/api/v1/estimate",
-        _with(DEFAULT, rating={"gear_ratio": 0}),
-        "rating.gear_ratio",
-        ["gear_ratio", "from 1 to 10000"],
-    ),
-    (
-        "/api/v1/estimate",
-        _patient(body_mass_kg=-1),
-        "patient.body_mass_kg",
-        ["body_mass_kg", "from 10 to 350 kg"],
-    ),
-    (
-        "/api/v1/estimate",
-        _patient(body_mass_kg=400),
-        "patient.body_mass_kg",
-        ["body_mass_kg", "from 10 to 350 kg"],
-    ),
-    ("/api/v1/estimate", _patient(height_m=175), "patient.height_m", ["height_m", "from 0.8 to 2.5 m"]),
-    (
-        "/api/v1/estimate",
-        _patient(height_m="1.75"),
-        "patient.height_m",
-        ["height_m", "a number", "from 0.8 to 2.5 m"],
-    ),
-    ("/api/v1/estimate", _patient(sex="m"), "patient.sex", ["sex", "female", "male"]),
-    (
-        "/api/v1/estimate",
-        _patient(anthropometry="dempster"),
-        "patient.anthropometry",
-        ["anthropometry", "de_leva_1996", "winter_2009"],
-    ),
-    (
-        "/api/v1/estimate",
-        {"patient": {"body_mass_kg": 75, "height_m": 1.75}},
-        "patient.sex",
-        ["sex", "required"],
-    ),
-    ("/api/v1/estimate", {}, "patient", ["patient", "required"]),
-    (
-        "/api/v1/estimate",
-        _with(DEFAULT, colour="red"),
-        "colour",
-        ["colour", "not a field", "patient", "rating"],
-    ),
-    ("/api/v1/estimate", _patient(age=40), "patient.age", ["age", "not a field of patient", "body_mass_kg"]),
-    (
-        "/api/v1/estimate",
-        _with(DEFAULT, motion={"seated": {"knee_flexion_deg": 200}}),
-        "motion.seated.knee_flexion_deg",
-        ["knee_flexion_deg", "from -10 to 160 degrees"],
-    ),
-    (
-        "/api/v1/estimate",
-        _with(DEFAULT, motion={"seat_off_hip_flexion_deg": 181}),
-        "motion.seat_off_hip_flexion_deg",
-        ["seat_off_hip_flexion_deg", "from -30 to 180 degrees"],
-    ),
-    (
-        "/api/v1/estimate",
-        _with(DEFAULT, motion={"seat_height_m": 0.1}),
-        "motion.seat_height_m",
-        ["seat_height_m", "from 0.2 to 1.2 m"],
-    ),
-    (
-        "/api/v1/estimate",
-        _with(DEFAULT, motion={"phase2_duration_s": 100}),
-        "motion.phase2_duration_s",
-        ["phase2_duration_s", "from 0.1 to 60 s"],
-    ),
-    (
-        "/api/v1/estimate",
-        _with(DEFAULT, motion={"trajectory": "fast"}),
-        "motion.trajectory",
-        ["trajectory", "balanced", "joint_minimum_jerk"],
-    ),
-    ("/api/v1/estimate", _with(DEFAULT, motion=[]), "motion", ["motion", "JSON object"]),
-    (
-        "/api/v1/estimate",
-        _with(DEFAULT, segments={"shank": {"mass_kg": 0}}),
-        "segments.shank.mass_kg",
-        ["mass_kg", "above 0 and at most 300 kg"],
-    ),
-    (
-        "/api/v1/estimate",
-        _with(DEFAULT, segments={"hat": {"inertia_kg_m2": -1}}),
-        "segments.hat.inertia_kg_m2",
-        ["inertia_kg_m2", "kg·m²"],
-    ),
-    (
-        "/api/v1/estimate",
-        _with(DEFAULT, segments={"foot": {"heel_m": 1}}),
-        "segments.foot.heel_m",
-        ["heel_m", "from -0.5 to 0.5 m"],
-    ),
-    (
-        "/api/v1/estimate",
-        _with(DEFAULT, include_profile="yes"),
-        "include_profile",
-        ["include_profile", "true or false"],
-    ),
-    ("/api/v1/estimate", [], "(body)", ["body", "JSON object"]),
-    ("/api/v1/export/urdf", _patient(height_m=3), "patient.height_m", ["height_m", "from 0.8 to 2.5 m"]),
-    (
+    *_at(
         "/api/v1/export/mot",
-        _with(DEFAULT, motion={"phase1_duration_s": 0}),
-        "motion.phase1_duration_s",
-        ["phase1_duration_s", "from 0.1 to 60 s"],
+        (
+            _with(DEFAULT, motion={"phase1_duration_s": 0}),
+            "motion.phase1_duration_s",
+            ["phase1_duration_s", "from 0.1 to 60 s"],
+        ),
     ),
-    ("/api/v1/estimate/batch", {"requests": []}, "requests", ["requests", "empty"]),
-    ("/api/v1/estimate/batch", {"requests": "all"}, "requests", ["requests", "list"]),
-    ("/api/v1/estimate/batch", {}, "requests", ["requests", "required"]),
-    ("/api/v1/sweep", _with(SWEEP, points=2.5), "points", ["points", "whole number", "from 2 to 200"]),
-    ("/api/v1/sweep", _with(SWEEP, points=500), "points", ["points", "from 2 to 200"]),
-    (
+    *_at(
+        "/api/v1/estimate/batch",
+        ({"requests": []}, "requests", ["requests", "empty"]),
+        ({"requests": "all"}, "requests", ["requests", "list"]),
+        ({}, "requests", ["requests", "required"]),
+    ),
+    *_at(
         "/api/v1/sweep",
-        _with(SWEEP, parameter="weight"),
-        "parameter",
-        ["parameter", "body_mass_kg", "height_m"],
+        (_with(SWEEP, points=2.5), "points", ["points", "whole number", "from 2 to 200"]),
+        (_with(SWEEP, points=500), "points", ["points", "from 2 to 200"]),
+        (_with(SWEEP, parameter="weight"), "parameter", ["parameter", "body_mass_kg", "height_m"]),
+        (_with(SWEEP, min=5), "min", ["min", "from 10 to 350 kg"]),
+        (_with(SWEEP, min=120), "max", ["max", "min"]),
+        (_with(SWEEP, parameter="height_m", min=1.5, max=3), "max", ["max", "from 0.8 to 2.5 m"]),
+        (_with(SWEEP, request={"patient": {**PATIENT, "sex": 1}}), "request.patient.sex", ["sex", "female"]),
     ),
-    ("/api/v1/sweep", _with(SWEEP, min=5), "min", ["min", "from 10 to 350 kg"]),
-    ("/api/v1/sweep", _with(SWEEP, min=120), "max", ["max", "min"]),
-    (
-        "/api/v1/sweep",
-        _with(SWEEP, parameter="height_m", min=1.5, max=3),
-        "max",
-        ["max", "from 0.8 to 2.5 m"],
-    ),
-    (
-        "/api/v1/sweep",
-        _with(SWEEP, request={"patient": {**PATIENT, "sex": 1}}),
-        "request.patient.sex",
-        ["sex", "female"],
-    ),
-    ("/api/v1/population", _with(POPULATION, sexes=[]), "sexes", ["sexes", "empty"]),
-    ("/api/v1/population", _with(POPULATION, sexes=["other"]), "sexes[0]", ["sexes", "female", "male"]),
-    (
+    *_at(
         "/api/v1/population",
-        _with(POPULATION, body_mass_kg={"min": 100, "max": 50}),
-        "body_mass_kg",
-        ["body_mass_kg", "max", "min"],
+        (_with(POPULATION, sexes=[]), "sexes", ["sexes", "empty"]),
+        (_with(POPULATION, sexes=["other"]), "sexes[0]", ["sexes", "female", "male"]),
+        (
+            _with(POPULATION, body_mass_kg={"min": 100, "max": 50}),
+            "body_mass_kg",
+            ["body_mass_kg", "max", "min"],
+        ),
+        (_with(POPULATION, height_m={"min": 1.5, "max": 3}), "height_m", ["height_m", "from 0.8 to 2.5 m"]),
+        (
+            _with(POPULATION, coverage={"knee2": 30}),
+            "coverage.knee2",
+            ["coverage", "ankle", "knee", "hip", "knee2"],
+        ),
+        (_with(POPULATION, grid={"masses": 1}), "grid.masses", ["masses", "from 2 to 200"]),
+        (_with(POPULATION, paces=[]), "paces", ["paces", "empty"]),
+        (_with(POPULATION, paces=[{"phase2_duration_s": 0}] * 11), "paces", ["paces", "at most 10"]),
+        (
+            _with(POPULATION, rating={"assist_fraction": 50}),
+            "rating.assist_fraction",
+            ["assist_fraction", "fraction", "0.9"],
+        ),
     ),
-    (
-        "/api/v1/population",
-        _with(POPULATION, height_m={"min": 1.5, "max": 3}),
-        "height_m",
-        ["height_m", "from 0.8 to 2.5 m"],
-    ),
-    (
-        "/api/v1/population",
-        _with(POPULATION, coverage={"knee2": 30}),
-        "coverage.knee2",
-        ["coverage", "ankle", "knee", "hip", "knee2"],
-    ),
-    ("/api/v1/population", _with(POPULATION, grid={"masses": 1}), "grid.masses", ["masses", "from 2 to 200"]),
-    ("/api/v1/population", _with(POPULATION, paces=[]), "paces", ["paces", "empty"]),
-    (
-        "/api/v1/population",
-        _with(POPULATION, paces=[{"phase2_duration_s": 0}] * 11),
-        "paces",
-        ["paces", "at most 10"],
-    ),
-    (
-        "/api/v1/population",
-        _with(POPULATION, rating={"assist_fraction": 50}),
-        "rating.assist_fraction",
-        ["assist_fraction", "fraction", "0.9"],
-    ),
-    (
+    *_at(
         "/api/v1/motor-check",
-        _with(MOTOR_CHECK, duty_cycle={"rises_per_hour": 0}),
-        "duty_cycle.rises_per_hour",
-        ["rises_per_hour", "from 0.01 to 600 per hour"],
+        (
+            _with(MOTOR_CHECK, duty_cycle={"rises_per_hour": 0}),
+            "duty_cycle.rises_per_hour",
+            ["rises_per_hour", "from 0.01 to 600 per hour"],
+        ),
+        (
+            _with(MOTOR_CHECK, duty_cycle={"rises_per_hour": 6, "standing_dwell_s": -1}),
+            "duty_cycle.standing_dwell_s",
+            ["standing_dwell_s", "from 0 to 3600 s"],
+        ),
+        ({"request": DEFAULT, "motors": [MOTOR]}, "duty_cycle", ["duty_cycle", "required"]),
+        (_with(MOTOR_CHECK, motors=[]), "motors", ["motors", "empty"]),
+        (_motor(name=""), "motors[0].name", ["name", "empty"]),
+        (_motor(name="x" * 81), "motors[0].name", ["name", "at most 80 characters"]),
+        (_motor(max_speed_rpm=0), "motors[0].max_speed_rpm", ["max_speed_rpm", "from 1 to 100000 rpm"]),
+        (_motor(max_power_w=0), "motors[0].max_power_w", ["max_power_w", "from 0.1 to 100000 W"]),
+        (_motor(continuous_torque_nm=2), "motors[0]", ["continuous_torque_nm", "peak_torque_nm"]),
+        (_motor(peak_torque_nm=0), "motors[0].peak_torque_nm", ["peak_torque_nm", "from 0.0001 to 5000 N·m"]),
     ),
-    (
-        "/api/v1/motor-check",
-        _with(MOTOR_CHECK, duty_cycle={"rises_per_hour": 6, "standing_dwell_s": -1}),
-        "duty_cycle.standing_dwell_s",
-        ["standing_dwell_s", "from 0 to 3600 s"],
-    ),
-    (
-        "/api/v1/motor-check",
-        {"request": DEFAULT, "motors": [MOTOR]},
-        "duty_cycle",
-        ["duty_cycle", "required"],
-    ),
-    ("/api/v1/motor-check", _with(MOTOR_CHECK, motors=[]), "motors", ["motors", "empty"]),
-    (
-        "/api/v1/motor-check",
-        _with(MOTOR_CHECK, motors=[{**MOTOR, "name": ""}]),
-        "motors[0].name",
-        ["name", "empty"],
-    ),
-    (
-        "/api/v1/motor-check",
-        _with(MOTOR_CHECK, motors=[{**MOTOR, "name": "x" * 81}]),
-        "motors[0].name",
-        ["name", "at most 80 characters"],
-    ),
-    (
-        "/api/v1/motor-check",
-        _with(MOTOR_CHECK, motors=[{**MOTOR, "max_speed_rpm": 0}]),
-        "motors[0].max_speed_rpm",
-        ["max_speed_rpm", "from 1 to 100000 rpm"],
-    ),
-    (
-        "/api/v1/motor-check",
-        _with(MOTOR_CHECK, motors=[{**MOTOR, "max_power_w": 0}]),
-        "motors[0].max_power_w",
-        ["max_power_w", "from 0.1 to 100000 W"],
-    ),
-    (
-        "/api/v1/motor-check",
-        _with(MOTOR_CHECK, motors=[{**MOTOR, "continuous_torque_nm": 2}]),
-        "motors[0]",
-        ["continuous_torque_nm", "peak_torque_nm"],
-    ),
-    (
-        "/api/v1/motor-check",
-        _with(MOTOR_CHECK, motors=[{**MOTOR, "peak_torque_nm": 0}]),
-        "motors[0].peak_torque_nm",
-        ["peak_torque_nm", "from 0.0001 to 5000 N·m"],
-    ),
-]
-
-
-JSON_CASES += [
-    (
+    *_at(
         "/api/v1/simulate",
-        _with(SIMULATE, sample_rate_hz=50),
-        "sample_rate_hz",
-        ["sample_rate_hz", "from 100 to 10000 Hz"],
-    ),
-    (
-        "/api/v1/simulate",
-        _with(SIMULATE, controller={"kind": "pid"}),
-        "controller.kind",
-        ["kind", "computed_torque", "pd"],
-    ),
-    (
-        "/api/v1/simulate",
-        _with(SIMULATE, controller={"bandwidth_hz": 0}),
-        "controller.bandwidth_hz",
-        ["bandwidth_hz", "above 0 and at most 100 Hz"],
-    ),
-    (
-        "/api/v1/simulate",
-        _with(SIMULATE, motors={"knee": {**MOTOR, "gear_ratio": 0}}),
-        "motors.knee.gear_ratio",
-        ["gear_ratio", "from 1 to 10000"],
-    ),
-    (
-        "/api/v1/simulate",
-        {"request": _patient(body_mass_kg=5)},
-        "request.patient.body_mass_kg",
-        ["body_mass_kg", "from 10 to 350 kg"],
+        (_with(SIMULATE, sample_rate_hz=50), "sample_rate_hz", ["sample_rate_hz", "from 100 to 10000 Hz"]),
+        (_with(SIMULATE, controller={"kind": "pid"}), "controller.kind", ["kind", "computed_torque", "pd"]),
+        (
+            _with(SIMULATE, controller={"bandwidth_hz": 0}),
+            "controller.bandwidth_hz",
+            ["bandwidth_hz", "above 0 and at most 100 Hz"],
+        ),
+        (
+            _with(SIMULATE, motors={"knee": {**MOTOR, "gear_ratio": 0}}),
+            "motors.knee.gear_ratio",
+            ["gear_ratio", "from 1 to 10000"],
+        ),
+        (
+            {"request": _patient(body_mass_kg=5)},
+            "request.patient.body_mass_kg",
+            ["body_mass_kg", "from 10 to 350 kg"],
+        ),
     ),
 ]
 
@@ -385,10 +293,7 @@ def test_a_refused_json_field_is_named_in_our_words(
     path: str, body: Any, field: str, words: list[str]
 ) -> None:
     problem = _problem(client.post(path, json=body))
-    assert_own_words(problem)
-    assert [e["field"] for e in problem["errors"]] == [field]
-    message = problem["errors"][0]["message"]
-    assert [w for w in words if w not in message] == [], message
+    assert_refuses(problem, field, words)
     assert field in problem["detail"]
 
 
@@ -510,10 +415,7 @@ def test_a_refused_motor_list_is_named_in_our_words(
     request_part: Any, csv: str, field: str, words: list[str]
 ) -> None:
     problem = _motor_csv(request_part, csv)
-    assert_own_words(problem)
-    assert [e["field"] for e in problem["errors"]] == [field]
-    message = problem["errors"][0]["message"]
-    assert [w for w in words if w not in message] == [], message
+    assert_refuses(problem, field, words)
 
 
 def test_the_json_part_of_an_upload_says_line_and_column() -> None:
@@ -565,10 +467,7 @@ def test_a_refused_recording_upload_is_named_in_our_words(
         {"file": ("rise.csv", RECORDING, "text/csv")} if files else {"other": ("x.txt", "x", "text/plain")}
     )
     problem = _problem(client.post("/api/v1/estimate/recorded", data=data, files=upload))
-    assert_own_words(problem)
-    assert [e["field"] for e in problem["errors"]] == [field]
-    message = problem["errors"][0]["message"]
-    assert [w for w in words if w not in message] == [], message
+    assert_refuses(problem, field, words)
 
 
 @pytest.mark.parametrize(
@@ -586,10 +485,7 @@ def test_a_refused_recording_upload_is_named_in_our_words(
 )
 def test_a_refused_query_is_named_in_our_words(params: dict[str, Any], field: str, words: list[str]) -> None:
     problem = _problem(client.get("/api/v1/anthropometry", params=params))
-    assert_own_words(problem)
-    assert [e["field"] for e in problem["errors"]] == [field]
-    message = problem["errors"][0]["message"]
-    assert [w for w in words if w not in message] == [], message
+    assert_refuses(problem, field, words)
 
 
 class _Colour(enum.Enum):
