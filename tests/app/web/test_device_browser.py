@@ -12,23 +12,13 @@ from typing import Any
 
 import pytest
 
-from tests.app.web import chromium
+from tests.app.web import chromium, exoskeleton
 
 pytestmark = pytest.mark.browser
 
 PATIENT = {"body_mass_kg": 82.0, "height_m": 1.81, "sex": "female"}
-EXOSKELETON = {
-    "kind": "exoskeleton",
-    "legs": "both",
-    "parts": [
-        {"segment": "shank", "mass_kg": 1.5},
-        {"segment": "thigh", "mass_kg": 2.0, "com_from_joint_m": 0.2},
-        {"segment": "hat", "mass_kg": 6.0, "inertia_kg_m2": 0.1},
-    ],
-}
 
 
-#: 2 x (1.5 + 2) kg on the legs and 6 kg on the trunk, all of it moving.
 def _choose_an_exoskeleton(page: Any, server: str) -> None:
     page.goto(f"{server}/")
     assert page.is_hidden(".device-details")  # nothing worn: no device inputs shown
@@ -45,18 +35,15 @@ def _choose_an_exoskeleton(page: Any, server: str) -> None:
     page.check("input[name=device_unit][value=lb]")
     assert page.inner_text("label[for=dev_thigh_mass] .unit") == "[lb]"
     page.check("input[name=device_unit][value=kg]")
-    page.fill("#dev_shank_mass", "1.5")
-    page.fill("#dev_thigh_mass", "2")
-    page.fill("#dev_thigh_com", "0.2")
-    page.fill("#dev_hat_mass", "6")
-    page.fill("#dev_hat_inertia", "0.1")
+    for name, value in exoskeleton.PART_INPUTS.items():
+        page.fill(f"#{name}", value)
     page.click("button[type=submit]")
     page.wait_for_selector("#results")
 
 
 def test_an_exoskeleton_chosen_and_entered_gives_the_apis_answer(page: Any, server: str) -> None:
     _choose_an_exoskeleton(page, server)
-    api = chromium.api(server, {"patient": PATIENT, "device": EXOSKELETON})
+    api = chromium.api(server, {"patient": PATIENT, "device": exoskeleton.JSON})
     for joint in ("ankle", "knee", "hip"):
         assert chromium.rated(page, joint) == round(api["joints"][joint]["rated_peak_torque_nm"], 1)
     assert "device=exoskeleton" in page.url  # still a plain GET form: bookmarkable

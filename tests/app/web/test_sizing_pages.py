@@ -18,6 +18,7 @@ from estimator.estimate.compute import estimate
 from estimator.estimate.inputs import EstimateInput
 from estimator.recorded.analysis import estimate_recorded
 from estimator.recorded.recording import read_csv
+from tests.app.web import exoskeleton
 
 client = TestClient(app)
 QUERY = "mass=75&height=175&sex=male"
@@ -258,27 +259,6 @@ def test_sizing_pages_refuse_in_the_products_words_and_the_pages_units() -> None
     assert [p.message for p in problems] == ["gear_efficiency must be from 5 to 100 % (or the fraction)"]
 
 
-#: An exoskeleton as typed in the Device section (a decimal comma, as elsewhere), and the same
-#: device in the contract's words.
-EXOSKELETON_FORM = {
-    "device": "exoskeleton",
-    "device_legs": "both",
-    "dev_thigh_mass": "2",
-    "dev_thigh_com": "0.20",
-    "dev_shank_mass": "1,5",
-    "dev_hat_mass": "4",
-}
-EXOSKELETON_JSON = {
-    "kind": "exoskeleton",
-    "legs": "both",
-    "parts": [
-        {"segment": "shank", "mass_kg": 1.5},
-        {"segment": "thigh", "mass_kg": 2.0, "com_from_joint_m": 0.20},
-        {"segment": "hat", "mass_kg": 4.0},
-    ],
-}
-
-
 def _text(soup: BeautifulSoup, selector: str) -> str:
     """Return the words of the element ``selector`` picks, white space folded."""
     element = soup.select_one(selector)
@@ -306,7 +286,7 @@ def test_the_population_page_offers_the_calculators_device_section() -> None:
 
 
 def test_a_population_wearing_an_exoskeleton_on_the_page_is_the_apis() -> None:
-    page = client.get(f"{POPULATION}&{urlencode(EXOSKELETON_FORM)}")
+    page = client.get(f"{POPULATION}&{urlencode(exoskeleton.FORM)}")
     assert page.status_code == 200, page.text[:500]
     soup = _soup(page.text)
     api = client.post(
@@ -316,7 +296,7 @@ def test_a_population_wearing_an_exoskeleton_on_the_page_is_the_apis() -> None:
             "height_m": {"min": 1.5, "max": 2.0},
             "sexes": ["male"],
             "motion": {"phase1_duration_s": 0.7, "phase2_duration_s": 1.3},
-            "device": EXOSKELETON_JSON,
+            "device": exoskeleton.JSON,
         },
     )
     assert api.status_code == 200
@@ -334,7 +314,7 @@ def test_a_population_wearing_an_exoskeleton_on_the_page_is_the_apis() -> None:
     # The device is named, and that every grid patient was computed wearing it.
     worn = _text(soup, "#device-worn-summary")
     assert worn.startswith("Worn by every patient: exoskeleton, on both legs.")
-    assert "shank 1.50 kg per leg, thigh 2.00 kg per leg, trunk 4.00 kg" in worn
+    assert "shank 1.50 kg per leg, thigh 2.00 kg per leg, trunk 6.00 kg" in worn
     assert "every grid patient was computed wearing it" in worn
     assert f"How it was found: {answer['method']}." in _text(soup, "#results")
     # The form keeps the device as typed.
@@ -343,7 +323,7 @@ def test_a_population_wearing_an_exoskeleton_on_the_page_is_the_apis() -> None:
 
 
 def test_a_refused_device_value_on_the_population_page_is_named_beside_its_field() -> None:
-    typed = urlencode({**EXOSKELETON_FORM, "dev_thigh_mass": "-2"})
+    typed = urlencode({**exoskeleton.FORM, "dev_thigh_mass": "-2"})
     page = client.get(f"{POPULATION.replace('mass_min=40', 'mass_min=x')}&{typed}")
     assert page.status_code == 422
     soup = _soup(page.text)
