@@ -156,6 +156,7 @@ async def index(request: Request) -> Response:
         "pace_labels": form_fields.PACE_LABELS,
         "segment_fields": form_fields.SEGMENT_FIELDS,
         "posture_fields": form_fields.POSTURE_FIELDS,
+        "number_fields": form_fields.BY_NAME,
         **section_context(form.values),
         "placeholders": _placeholders(
             estimate_request if form.submitted and "mass" not in form.errors else None
