@@ -202,9 +202,18 @@ def shared_rise(request: EstimateInput) -> tuple[SharedRise, Body | None]:
     rule = posture_rule(motion_rules(request))
     if worn is None:
         return SharedRise(unit, law_for(request), rule), body
+    return SharedRise(unit, _worn_law(unit, worn, request.body_mass_kg, request.height_m), rule, worn), body
+
+
+@lru_cache(maxsize=64)
+def _worn_law(unit: UnitRise, worn: WornBody, body_mass_kg: float, height_m: float) -> Law:
+    """Return the law of a patient wearing a device: their own envelope, split (cached).
+
+    The costliest part of their estimate, and the same each time the same patient wears the
+    same device (a refit, a re-estimate): ``unit`` is the cached unit rise of their worn body.
+    """
     own, parts = worn_patient(worn.patient, worn.device), device_body(worn.patient, worn.device)
-    lines = device_lines(unit, own, parts, request.body_mass_kg, request.height_m)
-    return SharedRise(unit, law_of(unit, lines), rule, worn), body
+    return law_of(unit, device_lines(unit, own, parts, body_mass_kg, height_m))
 
 
 def _own_rise(request: EstimateInput) -> tuple[UnitRise, Body, WornBody | None]:
