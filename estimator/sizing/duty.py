@@ -106,8 +106,8 @@ def _still_moments(result: Estimate) -> tuple[FloatArray, FloatArray]:
     return still[0], still[1] * np.array(LOADED[1], dtype=float)
 
 
-def cycle(result: Estimate, duty: DutyCycle) -> Cycle:
-    """Return the duty-cycle loads of ``result``'s rise.
+def dwells(duration_s: float, duty: DutyCycle) -> tuple[float, float]:
+    """Return the cycle's period and its sitting dwell for a rise of ``duration_s``. [s]
 
     Raises
     ------
@@ -115,7 +115,7 @@ def cycle(result: Estimate, duty: DutyCycle) -> Cycle:
         When the cycle is shorter than its rise, sit-down and standing dwell.
     """
     period = 3600.0 / duty.rises_per_hour
-    moving = result.scenario.duration_s * (2.0 if duty.include_sit_down else 1.0)
+    moving = duration_s * (2.0 if duty.include_sit_down else 1.0)
     sitting = period - moving - duty.standing_dwell_s
     if sitting < 0.0:
         raise InputError(
@@ -123,6 +123,18 @@ def cycle(result: Estimate, duty: DutyCycle) -> Cycle:
             f"{duty.rises_per_hour:g} rises per hour leave no time to sit: each cycle needs "
             f"{moving + duty.standing_dwell_s:.1f} s for rising, standing and sitting down",
         )
+    return period, sitting
+
+
+def cycle(result: Estimate, duty: DutyCycle) -> Cycle:
+    """Return the duty-cycle loads of ``result``'s rise.
+
+    Raises
+    ------
+    InputError
+        When the cycle is shorter than its rise, sit-down and standing dwell (:func:`dwells`).
+    """
+    period, sitting = dwells(result.scenario.duration_s, duty)
     phases = _phase_samples(result)
     times = [t for t, *_ in phases]
     stand, seat = _still_moments(result)
@@ -235,11 +247,11 @@ def check_motor(result: Estimate, duty: DutyCycle, motor: Motor, joint: str) -> 
     torques = [m[:, j] * load - inertia * qdd[:, j] for _, m, _, qdd in phases]
     torque = np.concatenate(torques)
     omega = np.concatenate([np.abs(qd[:, j]) * motor.gear_ratio for _, _, qd, _ in phases])
-    c = cycle(result, duty)
+    period, sitting = dwells(result.scenario.duration_s, duty)
     repeats = 2.0 if duty.include_sit_down else 1.0
     moving_sq = float(_integral([tq**2 for tq in torques], [t for t, *_ in phases])) * repeats
-    still_sq = (stand[j] * load) ** 2 * duty.standing_dwell_s + (seat[j] * load) ** 2 * c.sitting_dwell_s
-    rms = math.sqrt((moving_sq + still_sq) / c.period_s)
+    still_sq = (stand[j] * load) ** 2 * duty.standing_dwell_s + (seat[j] * load) ** 2 * sitting
+    rms = math.sqrt((moving_sq + still_sq) / period)
     available = speed_limited_torque(motor.peak_torque_nm, motor.max_speed_rpm, omega)
     # Share of the torque available at each instant's speed; where the speed passes the top
     # speed none is available, and the share is capped at TORQUE_SPEED_CAP (the speed check
