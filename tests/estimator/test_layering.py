@@ -23,6 +23,7 @@ LAYERS = (
     ("export",),
     ("sizing",),
     ("simulate",),
+    ("fit",),
 )
 LEVEL = {name: level for level, names in enumerate(LAYERS) for name in names}
 ROOT = Path(estimator.__file__).parent

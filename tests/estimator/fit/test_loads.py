@@ -1,0 +1,101 @@
+"""The fit's array form of the motor check against check_motor itself, and its exact inversions."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from scipy.integrate import simpson
+
+from estimator.estimate.compute import Estimate, estimate
+from estimator.estimate.inputs import scenario_of
+from estimator.estimate.rating import Rating
+from estimator.fit import DeviceProfile, JointActuators
+from estimator.fit.intervals import affine_interval, line_interval, quadratic_interval
+from estimator.fit.loads import JointLoads, simpson_weights
+from estimator.motion.scenario import Scenario
+from estimator.sizing.duty import DutyCycle, check_motor
+from tests.estimator.fit.conftest import DRIVE_WITH_ROTOR, EXOSKELETON, MAN
+
+#: Two actuators per leg at the knee, a rotor and a power limit: every term of the check shows.
+PROFILE = DeviceProfile(
+    EXOSKELETON,
+    {"knee": JointActuators(DRIVE_WITH_ROTOR, 2), "hip": JointActuators(DRIVE_WITH_ROTOR)},
+    safety_factor=1.3,
+)
+DUTY = DutyCycle(rises_per_hour=24.0, standing_dwell_s=40.0, include_sit_down=True)
+
+
+def _loads(scenario: Scenario) -> list[JointLoads]:
+    """Return one actuator's loads at each powered joint, rated at assist 1."""
+    return [
+        JointLoads(scenario, j, PROFILE.actuators[j].motor, PROFILE.rating(j, 1.0), DUTY)
+        for j in PROFILE.powered
+    ]
+
+
+def _rated(result: Estimate, rating: Rating) -> Estimate:
+    """Return ``result`` with another rating: what check_motor reads of it."""
+    return replace(result, request=replace(result.request, rating=rating))
+
+
+def test_simpson_weights_are_scipys_rule() -> None:
+    s = np.linspace(0.0, 1.0, 1025)
+    y = np.cos(7.0 * s) + s**3
+    assert float(simpson_weights(1025) @ y) == pytest.approx(float(simpson(y, x=s)), rel=1e-14)
+
+
+@pytest.mark.parametrize("assist", [1.0, 0.6])
+def test_every_need_is_check_motors_at_every_pace(assist: float) -> None:
+    request = PROFILE.worn_by(MAN, assist)
+    paces = np.array([0.9, 1.3, 2.0])
+    for loads in _loads(scenario_of(request)):
+        needs = loads.needs(paces, assist)
+        for k, t2 in enumerate(paces.tolist()):
+            result = _rated(
+                estimate(replace(request, phase2_duration_s=t2)), PROFILE.rating(loads.joint, assist)
+            )
+            checks = check_motor(result, DUTY, DRIVE_WITH_ROTOR, loads.joint).checks
+            assert set(checks) == set(needs)
+            for name, check in checks.items():
+                assert needs[name][k] == pytest.approx(check.need, rel=1e-12), (loads.joint, t2, name)
+            for name in ("torque_speed", "power_w"):
+                narrow = loads.pace_need(name, np.array([t2, 1.01 * t2]), assist)
+                assert narrow[0] == pytest.approx(checks[name].need, rel=1e-12), (loads.joint, t2, name)
+
+
+def test_the_leaders_keep_the_largest_value() -> None:
+    (knee, _) = _loads(scenario_of(PROFILE.worn_by(MAN, 1.0)))
+    paces = np.linspace(1.20, 1.25, 9)
+    for name in ("torque_speed", "power_w"):
+        few = knee.leaders(name, 1.20, 1.25, 1.0)
+        assert 0 < len(few) < 200  # most of the 1025 instants can never lead over so short a range
+        assert knee.pace_need(name, paces, 1.0) == pytest.approx(knee.needs(paces, 1.0)[name], rel=1e-15)
+
+
+def test_the_affine_interval_by_hand() -> None:
+    # |2A - 1| <= 3 gives -1 <= A <= 2; |-A| <= 1.5 gives -1.5 <= A <= 1.5; both: [-1, 1.5].
+    lo, hi = affine_interval(np.array([2.0, -1.0]), np.array([1.0, 0.0]), np.array([3.0, 1.5]))
+    assert (lo, hi) == (-1.0, 1.5)
+    # An instant with no load per assist but more rotor torque than its limit fails at every A.
+    lo, hi = affine_interval(np.array([0.0, 1.0]), np.array([2.0, 0.0]), np.array([1.0, 1.0]))
+    assert lo > hi
+
+
+def test_the_quadratic_interval_by_hand() -> None:
+    # A^2 - 2 A - 3 <= 0 between its roots -1 and 3.
+    assert quadratic_interval(1.0, 1.0, -3.0) == (-1.0, 3.0)
+    assert quadratic_interval(1.0, 0.0, 1.0) is None
+
+
+def test_the_line_interval_by_hand() -> None:
+    # |1 + 2 L| <= 5 for L <= 2; |4 - L| <= 5 for L <= 9 (and L >= -1): so 0 <= L <= 2.
+    assert line_interval(np.array([1.0, 4.0]), np.array([2.0, -1.0]), 5.0) == (0.0, 2.0)
+    # |6 - L| <= 5 needs L >= 1: a pace slower than that fails.
+    assert line_interval(np.array([6.0]), np.array([-1.0]), 5.0) == (1.0, 11.0)
+    # Over the capacity at rest and growing: no pace passes.
+    assert line_interval(np.array([6.0]), np.array([1.0]), 5.0) is None
+    lo, hi = line_interval(np.array([1.0]), np.array([0.0]), 5.0) or (0.0, 0.0)
+    assert (lo, math.isinf(hi)) == (0.0, True)
