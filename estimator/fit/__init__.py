@@ -6,6 +6,7 @@
 - :mod:`~estimator.fit.heaviest`: the heaviest patient it covers.
 - :mod:`~estimator.fit.loads`: one actuator's loads at many paces or any assist, as arrays.
 - :mod:`~estimator.fit.intervals`: their exact inversions, intervals and roots.
+- :mod:`~estimator.fit.setpoints`: the planned rise at the controller's rate.
 """
 
 # Fitting a profile, and its answer
@@ -18,6 +19,9 @@ from estimator.fit.limits import PACE_TOLERANCE_S, FastestPace
 # The profile
 from estimator.fit.profile import DeviceProfile, JointActuators
 
+# The controller's plan
+from estimator.fit.setpoints import Setpoints, setpoints
+
 __all__ = [
     "MASS_RANGE_KG",
     "MASS_STEP_KG",
@@ -28,6 +32,8 @@ __all__ = [
     "Fit",
     "JointActuators",
     "JointFit",
+    "Setpoints",
     "Settings",
     "fit",
+    "setpoints",
 ]
