@@ -37,6 +37,8 @@ PACE_SEARCH_S: Final = (0.05, 60.0)
 #: each later round, inside the bracket (whose instants that can lead are few). [-]
 FIRST_CANDIDATES: Final = 12
 CANDIDATES: Final = 24
+#: ... and in a last round that closes the bracket at once, at most this many. [-]
+LAST_CANDIDATES: Final = 256
 #: The bisection stops when the slowest failing and fastest passing paces are this close. [s]
 PACE_TOLERANCE_S: Final = 1e-4
 
@@ -155,7 +157,9 @@ def bisect_paces(
 def _narrow(margins: Callable[[str, FloatArray], FloatArray], name: str, lo: float, hi: float) -> float:
     """Return the passing end of a bracket (failing ``lo``, passing ``hi``) narrowed to the tolerance. [s]"""
     while hi - lo > PACE_TOLERANCE_S:
-        candidates = np.linspace(lo, hi, CANDIDATES + 2)[1:-1]
+        # Enough paces to finish in this round when that takes few (few instants lead there).
+        count = math.ceil((hi - lo) / PACE_TOLERANCE_S) - 1
+        candidates = np.linspace(lo, hi, (count if count <= LAST_CANDIDATES else CANDIDATES) + 2)[1:-1]
         failing = np.flatnonzero(margins(name, candidates) < 0.0)
         if len(failing) == 0:
             hi = float(candidates[0])

@@ -38,6 +38,7 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
+from typing import Final
 
 import numpy as np
 
@@ -55,6 +56,9 @@ from estimator.mechanics.dynamics import FloatArray, gravity_moments
 from estimator.mechanics.peaks import IndexArray, grid_peaks
 from estimator.motion.scenario import Scenario
 from estimator.sizing.duty import TORQUE_SPEED_CAP, DutyCycle, Motor, speed_limited_torque
+
+#: Phase-2 ranges wider than this ratio are searched on every instant, not their leaders. [-]
+WIDE_RANGE: Final = 2.0
 
 
 @lru_cache(maxsize=8)
@@ -252,16 +256,19 @@ class JointLoads:
             search = (float(reduce(assist * x1 - r1, w1).max()), -math.inf, math.inf, None)
         first, lo, hi, among = search
         fastest, slowest = float(phase2_s.min()), float(phase2_s.max())
-        keep = self.leaders(
-            name, fastest, slowest, assist, among if lo <= fastest and slowest <= hi else None
-        )
+        if slowest > WIDE_RANGE * fastest:
+            keep = None  # over so wide a range nearly every instant leads somewhere
+        else:
+            keep = self.leaders(
+                name, fastest, slowest, assist, among if lo <= fastest and slowest <= hi else None
+            )
         self._searches[(name, assist)] = (first, fastest, slowest, keep)
         x2, r2, w2 = self.shaft(2, phase2_s, keep)
         return np.asarray(np.maximum(first, reduce(assist * x2 - r2, w2).max(axis=1)))
 
     @cached_property
     def _searches(self) -> dict[tuple[str, float], tuple[float, float, float, IndexArray | None]]:
-        """Per (criterion, assist): phase 1's value, and the last range asked for with its leaders."""
+        """Per (criterion, assist): phase 1's value, the last range asked for, its leaders (None: all)."""
         return {}
 
     @cached_property
