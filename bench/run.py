@@ -15,7 +15,10 @@ Budgets (issue 17) are printed as ``[budget ...: met]`` or ``missed``. Sections:
 - law: cold derivation time of the closed-form law per table and sex;
 - population: a 50 x 50 population answer beside the brute-force grid it replaces;
 - envelope: worst closed-form error over a dense sweep of the validity envelope;
-- defaults: the default patient's per-leg peak moments per kg.
+- defaults: the default patient's per-leg peak moments per kg;
+- fit: one device fit in-process (issue 27: the default man wearing a 12 kg knee-hip
+  exoskeleton with two example drives, no closed loop), the minimum over repeats beside
+  the estimate it contains (budget: under 10 ms).
 """
 
 from __future__ import annotations
@@ -268,6 +271,33 @@ def bench_defaults() -> None:
         print(f"defaults   75 kg 1.75 m {sex:6s} per leg [N*m/kg]: {text}")
 
 
+def bench_fit(repeat: int) -> None:
+    """One device fit of the default man, warm (the patient fitted before), minimum of ``repeat``."""
+    import timeit
+
+    from estimator.device import Device, DevicePart
+    from estimator.fit import DeviceProfile, JointActuators, fit
+    from estimator.sizing.duty import DutyCycle, Motor
+
+    # docs/validation_device.py's Indego split, to 12 kg; our example drive, not a datasheet.
+    device = Device(
+        kind="exoskeleton",
+        parts=(DevicePart("hat", 3.0, 0.05), DevicePart("thigh", 3.3, 0.15), DevicePart("shank", 1.2, 0.15)),
+    )
+    drive = Motor("drive", 0.6, 2.5, 10_000.0, 120.0, 0.85, rotor_inertia_kg_m2=3.3e-5)
+    profile = DeviceProfile(device, {"knee": JointActuators(drive), "hip": JointActuators(drive)})
+    patient, duty = EstimateInput(75.0, 1.75, "male"), DutyCycle(rises_per_hour=20.0)
+    answer = fit(profile, patient, duty)  # warm: unit rises and the worn law cached
+    request = profile.worn_by(patient, 1.0)
+    fits = min(timeit.repeat(lambda: fit(profile, patient, duty), number=1, repeat=repeat))
+    alone = min(timeit.repeat(lambda: estimate(request), number=1, repeat=repeat))
+    print(
+        f"fit        one device fit in-process (75 kg man, 12 kg knee-hip exoskeleton, 2 drives): "
+        f"{fits * 1e3:.2f} ms (min of {repeat}; {'fits' if answer.fits else 'does not fit'}), of which its "
+        f"estimate {alone * 1e3:.2f} ms " + budget(fits < 0.010, "under 10 ms")
+    )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--repeat", type=int, default=300)
@@ -285,6 +315,7 @@ def main() -> None:
     bench_law()
     bench_population(not args.no_brute)
     bench_defaults()
+    bench_fit(args.repeat)
     bench_envelope(args.envelope_points)
 
 
