@@ -66,8 +66,8 @@ def test_the_torque_limited_pace_follows_from_the_laws_printed_lines(
         ]
         lam = min((255.0 / (0.75 * g * h) - ai) / bi for ai, bi in zip(a, b, strict=True) if bi > 0)
         fastest.append(math.sqrt(h / (g * lam)))
-    # The law keeps some instants' lines, within 0.1 % of the dynamics: the pace agrees to 0.3 %.
-    assert max(fastest) == pytest.approx(answer.fastest_phase2_duration_s.torque, rel=3e-3)
+    # The law keeps some instants' lines, rounded, within 0.1 % of the dynamics (0.01 % here).
+    assert max(fastest) == pytest.approx(answer.fastest_phase2_duration_s.torque, rel=1e-3)
 
 
 def test_at_the_speed_limited_pace_the_motor_runs_at_its_top_speed(
