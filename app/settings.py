@@ -15,6 +15,13 @@
   turn beyond those; any further one gets 503 with ``Retry-After`` (:mod:`app.heavy`).
 - ``STS_ACCESS_LOG`` (true): one line per request with method, path, status and duration,
   never a body or a query string.
+- ``STS_DATABASE_URL`` (empty): where device profiles are stored, an SQLAlchemy URL
+  (``postgresql://user@host:5432/db`` is taken as psycopg 3); empty: the SQLite file
+  ``sts-torque.sqlite3`` in ``STS_DATA_DIR`` (``./data``, made when first needed).
+  The store is migrated to the product's schema at start-up (:mod:`app.store`).
+- ``STS_EDITOR_KEYS`` (empty): comma-separated ``label:key`` (or bare ``key``, labelled
+  ``editor 1``, ``editor 2``, ...): who may change device profiles. Empty: changes only
+  from the loopback address (:mod:`app.editors`).
 
 Tests pass a :class:`Settings` to :func:`app.main.create_app` instead of patching the
 environment; routes read the app's own through the :func:`app_settings` dependency.
@@ -24,6 +31,7 @@ from __future__ import annotations
 
 import os
 from functools import lru_cache
+from pathlib import Path
 from typing import Annotated, Any
 
 from pydantic import Field, field_validator
@@ -46,8 +54,11 @@ class Settings(BaseSettings):
     access_log: bool = True
     heavy_concurrency: int = Field(default_factory=lambda: os.cpu_count() or 1, ge=1, le=1024)
     heavy_queue: int = Field(default=8, ge=0, le=10_000)
+    database_url: str | None = Field(default=None, repr=False)  # may hold a password
+    data_dir: Path = Path("data")
+    editor_keys: Annotated[tuple[str, ...], NoDecode] = Field(default=(), repr=False)
 
-    @field_validator("api_keys", "cors_origins", mode="before")
+    @field_validator("api_keys", "cors_origins", "editor_keys", mode="before")
     @classmethod
     def _split(cls, value: Any) -> Any:
         if isinstance(value, str):

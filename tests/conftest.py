@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import importlib.util
 import os
+import shutil
+import tempfile
 
 import pytest
 
@@ -21,6 +23,23 @@ def default_request() -> EstimateInput:
 def default_estimate(default_request: EstimateInput) -> Estimate:
     """The estimate for :func:`default_request`."""
     return estimate(default_request)
+
+
+#: The data folder of every app and server the tests make (its SQLite store), kept out of the checkout.
+_DATA_DIR: list[str] = []
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    """Point ``STS_DATA_DIR`` at a folder of this run's own, unless the caller chose one."""
+    if "STS_DATA_DIR" not in os.environ:
+        _DATA_DIR.append(tempfile.mkdtemp(prefix="sts-test-data-"))
+        os.environ["STS_DATA_DIR"] = _DATA_DIR[0]
+
+
+def pytest_unconfigure(config: pytest.Config) -> None:
+    """Remove the folder :func:`pytest_configure` made."""
+    for folder in _DATA_DIR:
+        shutil.rmtree(folder, ignore_errors=True)
 
 
 OPTIONAL_ENGINES = ("pinocchio", "opensim")
