@@ -144,11 +144,15 @@ def from_engine_unavailable(exc: EngineUnavailableError) -> Problem:
 
 _TITLES: Final[Mapping[int, str]] = {
     401: "Authentication required",
+    403: "Forbidden",
     404: "Not found",
     405: "Method not allowed",
     406: "Not acceptable",
     413: "The request is too large",
+    409: "Conflict",
+    412: "Precondition failed",
     415: "Unsupported media type",
+    428: "Precondition required",
     500: "Internal error",
     503: "The server is busy",
 }
@@ -178,8 +182,12 @@ def http_problem(status: int, detail: str) -> Problem:
 
 
 class ProblemError(Exception):
-    """Raised by a route to answer with ``problem`` (one handler turns it into the response)."""
+    """Raised by a route to answer with ``problem`` (one handler turns it into the response).
 
-    def __init__(self, problem: Problem) -> None:
+    ``headers`` go out with it (``WWW-Authenticate`` with a 401, ``ETag`` with a 412).
+    """
+
+    def __init__(self, problem: Problem, headers: Mapping[str, str] | None = None) -> None:
         super().__init__(problem.detail)
         self.problem = problem
+        self.headers = dict(headers or {})
