@@ -20,13 +20,14 @@ from fastapi.openapi.utils import get_openapi
 from fastapi.responses import FileResponse, HTMLResponse
 from fastapi.staticfiles import StaticFiles
 
-from app import api
+from app import api, editors
 from app.api.coalescer import Coalescer
 from app.api.problems import handle_problems
 from app.api.responses import EXTRA_COMPONENTS
 from app.heavy import HeavyWork
 from app.middleware import ACCESS_LOG, Guard
 from app.settings import Settings, get_settings
+from app.store import Store, database_url
 from app.web import router as web_router
 from app.web.templating import STATIC_DIR, TEMPLATES
 from estimator import __version__
@@ -86,11 +87,14 @@ WARM_UP: Final = (EstimateInput(75.0, 1.75, "female"), EstimateInput(75.0, 1.75,
 
 
 @asynccontextmanager
-async def _lifespan(_: FastAPI) -> AsyncIterator[None]:
-    """Derive the default patients' kinds once per worker before it serves."""
+async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
+    """Migrate the device store and derive the default patients' kinds once per worker before it serves."""
+    store: Store = app.state.store
+    store.migrate()
     for request in WARM_UP:
         estimate(request)
     yield
+    store.close()
 
 
 def create_app(settings: Settings | None = None) -> FastAPI:
@@ -110,6 +114,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.settings = settings
     app.state.coalescer = Coalescer()
     app.state.heavy = HeavyWork(settings.heavy_concurrency, settings.heavy_queue)
+    app.state.store = Store(database_url(settings.database_url, settings.data_dir))
+    app.state.editors = editors.parse(settings.editor_keys)
     app.openapi = lambda: _openapi(app)  # type: ignore[method-assign]
 
     handle_problems(app, settings)
@@ -135,8 +141,9 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         app.add_middleware(
             CORSMiddleware,
             allow_origins=list(settings.cors_origins),
-            allow_methods=["GET", "POST"],
-            allow_headers=["Authorization", "Content-Type", "Accept"],
+            allow_methods=["GET", "POST", "PUT", "DELETE"],
+            allow_headers=["Authorization", "Content-Type", "Accept", "If-Match"],
+            expose_headers=["ETag", "Location"],
         )
     if settings.access_log:
         _configure_access_log()
@@ -146,7 +153,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         max_body_bytes=settings.max_body_bytes,
         access_log=settings.access_log,
         media_types=posts,
-        api_keys=settings.api_keys,
+        api_keys=editors.api_keys(settings.api_keys, app.state.editors),
         body_timeout_s=settings.body_timeout_s,
     )
     return app

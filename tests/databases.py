@@ -133,10 +133,15 @@ def postgres_server() -> Iterator[PostgresServer]:
         _stop(programs, server)
 
 
-@pytest.fixture(params=BACKENDS)
-def database_url(request: pytest.FixtureRequest, tmp_path: Path) -> str:
-    """An empty database's URL: an SQLite file in the test's folder, or a new PostgreSQL database."""
-    if request.param == "sqlite":
-        return f"sqlite:///{tmp_path / 'profiles.sqlite3'}"
+def fresh_database(request: pytest.FixtureRequest, backend: str, folder: Path) -> str:
+    """Return the URL of an empty database on ``backend``: a file in ``folder``, or a new PostgreSQL one."""
+    if backend == "sqlite":
+        return f"sqlite:///{folder / 'profiles.sqlite3'}"
     server: PostgresServer = request.getfixturevalue("postgres_server")
     return server.new_database()
+
+
+@pytest.fixture(params=BACKENDS)
+def database_url(request: pytest.FixtureRequest, tmp_path: Path) -> str:
+    """An empty database's URL, for one test: an SQLite file in its folder, or a new PostgreSQL database."""
+    return fresh_database(request, request.param, tmp_path)

@@ -1,4 +1,4 @@
-"""The versioned JSON API for clinic systems (``/api/v1``): estimates, sizing, the model.
+"""The versioned JSON API for clinic systems (``/api/v1``): estimates, sizing, the model, devices.
 
 Routes validate, call :mod:`app.service` once and return its result; errors of every kind
 are raised and turned into RFC 9457 problem documents by the handlers in :mod:`app.main`.
@@ -11,12 +11,18 @@ from typing import Final
 from fastapi import APIRouter, FastAPI
 
 from app.api.responses import COMMON_PROBLEMS
-from app.api.routes import estimate, model, simulate, sizing
+from app.api.routes import devices, estimate, model, simulate, sizing
 
 #: Where the API's routes are.
 PREFIX: Final = "/api/v1"
 #: Its routers by topic, in the order the OpenAPI document lists their routes.
-ROUTERS: Final[tuple[APIRouter, ...]] = (estimate.router, model.router, sizing.router, simulate.router)
+ROUTERS: Final[tuple[APIRouter, ...]] = (
+    estimate.router,
+    model.router,
+    sizing.router,
+    simulate.router,
+    devices.router,
+)
 
 
 def include(app: FastAPI) -> None:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import logging
+import re
 import traceback
 from collections.abc import Mapping
 from typing import Any, Final
@@ -77,6 +78,27 @@ def _request_schema(request: Request, where: str) -> dict[str, Any]:
     return {"properties": {p["name"]: p["schema"] for p in parameters if p["in"] == where}, **definitions}
 
 
+def _allowed(request: Request, given: Mapping[str, str] | None) -> Mapping[str, str] | None:
+    """Return the headers of a 405 with Allow naming every method the path's operations take.
+
+    Starlette names only the first route that matches the path, though several may (GET and
+    POST /api/v1/devices are two routes); the OpenAPI document knows them all (RFC 9110,
+    15.5.6). A path it does not describe keeps Starlette's answer.
+    """
+    paths: dict[str, Any] = request.app.openapi()["paths"]
+    path = request.url.path
+    if path in paths:  # a path of its own (/devices/export), not one of a template's (/devices/{id})
+        methods = {m.upper() for m in paths[path]}
+    else:
+        methods = {
+            m.upper()
+            for template, item in paths.items()
+            if re.fullmatch(re.sub(r"\\{[^/]+?\\}", "[^/]+", re.escape(template)), path)
+            for m in item
+        }
+    return {**(given or {}), "Allow": ", ".join(sorted(methods))} if methods else given
+
+
 def _validation_problem(request: Request, exc: RequestValidationError) -> Problem:
     errors = exc.errors()
     for err in errors:
@@ -106,7 +128,7 @@ def handle_problems(app: FastAPI, settings: Settings) -> None:
 
     @app.exception_handler(ProblemError)
     async def _problem(_: Request, exc: ProblemError) -> JSONResponse:
-        return problem_response(exc.problem)
+        return problem_response(exc.problem, exc.headers)
 
     @app.exception_handler(BodyTooLargeError)
     async def _too_large(_: Request, exc: BodyTooLargeError) -> JSONResponse:
@@ -124,7 +146,8 @@ def handle_problems(app: FastAPI, settings: Settings) -> None:
             if isinstance(exc.__cause__, BodyTooSlowError):
                 return await _too_slow(request, exc.__cause__)
             return problem_response(_unreadable(exc.__cause__))
-        return problem_response(http_problem(exc.status_code, str(exc.detail)), exc.headers)
+        headers = _allowed(request, exc.headers) if exc.status_code == 405 else exc.headers
+        return problem_response(http_problem(exc.status_code, str(exc.detail)), headers)
 
     @app.exception_handler(Exception)
     async def _internal(_: Request, exc: Exception) -> JSONResponse:

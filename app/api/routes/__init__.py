@@ -1,1 +1,1 @@
-"""The API's routes, by what they answer: estimates, the model, sizing."""
+"""The API's routes, by what they answer: estimates, the model, sizing, stored devices."""
