@@ -10,6 +10,7 @@ came out.
 
 from __future__ import annotations
 
+import unicodedata
 from datetime import datetime
 from typing import Annotated, Any, Final, Literal
 
@@ -77,6 +78,15 @@ class DeviceProfileIn(_Strict):
     notes: str = Field(
         default="", max_length=NOTES_LENGTH, description="Anything the next reader should know."
     )
+
+    @field_validator("name")
+    @classmethod
+    def _one_line(cls, value: str) -> str:
+        # A name is shown and chosen in lists; a control character has no place there (and NUL none
+        # in PostgreSQL text).
+        if any(unicodedata.category(c) == "Cc" for c in value):
+            raise ValueError("name must be one line of text, without tabs or control characters")
+        return value
 
     @field_validator("actuators")
     @classmethod
