@@ -13,6 +13,7 @@ from typing import Any
 import schemathesis
 from fastapi.testclient import TestClient
 from hypothesis import HealthCheck, given, settings
+from schemathesis.core.result import Ok
 from schemathesis.specs.openapi.checks import positive_data_acceptance
 
 from app.main import create_app
@@ -31,7 +32,7 @@ def test_device_routes_conform_to_their_schema(database_url: str) -> None:
     with TestClient(app) as client:  # one profile to find, change and retire
         client.post(DEVICES, json=PROFILE, headers={"Authorization": f"Bearer {KEY}"})
     schema = schemathesis.openapi.from_asgi("/openapi.json", app).include(path_regex="^/api/v1/devices")
-    operations = [result.ok() for result in schema.get_all_operations()]
+    operations = [result.ok() for result in schema.get_all_operations() if isinstance(result, Ok)]
     assert len(operations) == 9
 
     for operation in operations:
