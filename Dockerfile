@@ -8,7 +8,8 @@ ENV PYTHONDONTWRITEBYTECODE=1 \
     PIP_NO_CACHE_DIR=1 \
     PIP_DISABLE_PIP_VERSION_CHECK=1 \
     WEB_CONCURRENCY=2 \
-    STS_ACCESS_LOG=true
+    STS_ACCESS_LOG=true \
+    STS_DATA_DIR=data
 
 WORKDIR /srv/sts-torque
 
@@ -22,7 +23,13 @@ COPY app app
 COPY templates templates
 COPY static static
 RUN pip install --no-cache-dir --no-deps -e . \
-    && useradd --system --uid 10001 --no-create-home --shell /usr/sbin/nologin sts
+    && useradd --system --uid 10001 --no-create-home --shell /usr/sbin/nologin sts \
+    && mkdir -p data \
+    && chown 10001:10001 data
+
+# The device profiles (STS_DATA_DIR, relative to WORKDIR: an SQLite file) outlive the
+# container on this volume; with STS_DATABASE_URL naming a PostgreSQL server it stays empty.
+VOLUME ["/srv/sts-torque/data"]
 
 USER 10001
 EXPOSE 8000

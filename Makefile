@@ -20,9 +20,12 @@ TEST_STAMP := $(VENV)/.test-installed
 # Browser tests drive Debian's Chromium (never a browser downloaded by Playwright).
 CHROMIUM   := /usr/bin/chromium
 WRK        := /usr/bin/wrk
+# The device store's tests start a PostgreSQL server of their own from Debian's programs,
+# kept under /usr/lib/postgresql/<version>/bin whatever the version (tests/databases.py).
+PG_CTL     := $(firstword $(wildcard /usr/lib/postgresql/*/bin/pg_ctl))
 SUDO       := $(if $(filter 0,$(shell id -u)),,sudo)
 
-.PHONY: run test lint typecheck unit bench profile audit lock clean screenshots validation
+.PHONY: run test lint typecheck unit bench profile audit lock clean screenshots validation postgresql
 
 run: $(RUN_STAMP)
 	$(BIN)/uvicorn app.main:app --host $(HOST) --port $(PORT) --no-access-log
@@ -39,7 +42,7 @@ typecheck: $(TEST_STAMP)
 	$(BIN)/mypy
 
 # Lines of estimator and app the tests run, per file and in total, after the results.
-unit: $(TEST_STAMP) $(CHROMIUM)
+unit: $(TEST_STAMP) $(CHROMIUM) $(if $(PG_CTL),,postgresql)
 	$(BIN)/pytest --cov=estimator --cov=app --cov-report=term
 
 # Figures and ratios of one run on this machine (README, Performance); wrk is Debian's.
@@ -66,6 +69,11 @@ audit: $(TEST_STAMP)
 $(CHROMIUM):
 	$(SUDO) apt-get update
 	$(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends chromium
+
+# Only where pg_ctl is missing (unit names this target then): Debian's current PostgreSQL.
+postgresql:
+	$(SUDO) apt-get update
+	$(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends postgresql
 
 $(WRK):
 	$(SUDO) apt-get update

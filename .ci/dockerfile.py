@@ -4,9 +4,10 @@ Reads the Dockerfile and, in a scratch directory standing for WORKDIR with a fre
 environment standing for the image's Python: checks the base image's Python version, sets
 every ENV, COPYs each source (failing if .dockerignore would keep it out of the build
 context), runs every RUN with /bin/sh, then starts the CMD and polls the HEALTHCHECK until
-it passes, and stops the server with SIGTERM. ``useradd`` alone is not executed (it would
-add a user to the CI machine): a stand-in checks its arguments instead. The port in CMD and
-HEALTHCHECK is replaced by a free one.
+it passes, and stops the server with SIGTERM. ``useradd`` is not executed (it would add a
+user to the CI machine): a stand-in checks its arguments instead; nor is ``chown`` to that
+user (only root may, and the user is not there): a stand-in checks that its target exists.
+The port in CMD and HEALTHCHECK is replaced by a free one.
 """
 
 from __future__ import annotations
@@ -86,6 +87,10 @@ def main() -> int:
         "exit 1\n"
     )
     (shim / "useradd").chmod(0o755)
+    (shim / "chown").write_text(
+        '#!/bin/sh\necho "chown (not run outside Docker): $*"\nfor target; do :; done\ntest -e "$target"\n'
+    )
+    (shim / "chown").chmod(0o755)
     env = {**os.environ, "PATH": f"{shim}:{venv / 'bin'}:{os.environ['PATH']}", "VIRTUAL_ENV": str(venv)}
     workdir = scratch / "srv"
     port, health, command = free_port(), None, None
