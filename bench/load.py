@@ -134,7 +134,11 @@ def main() -> int:
     (work / "requests.lua").write_text(lua_table(mix))
 
     port = free_port()
-    proc = start(port, log=log, env={"TMPDIR": str(server_tmp), "WEB_CONCURRENCY": str(args.workers)})
+    # The device store (an SQLite file it migrates at start-up) outside the checkout, whose files
+    # must not change.
+    data = str(work / "data")
+    env = {"TMPDIR": str(server_tmp), "WEB_CONCURRENCY": str(args.workers), "STS_DATA_DIR": data}
+    proc = start(port, log=log, env=env)
     before = snapshot(ROOT, server_tmp)
     peak = [rss_mb(proc)]
     running = threading.Event()
