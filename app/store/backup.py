@@ -21,7 +21,7 @@ from app.store.tables import Profile, ProfileVersion, name_key
 
 def histories(store: Store) -> list[History]:
     """Return every profile, retired ones too, each with all its versions, oldest profile first."""
-    with store.reading() as session:
+    with store.reading(snapshot=True) as session:
         profiles = session.scalars(select(Profile).order_by(Profile.created_at, Profile.id)).all()
         rows = session.scalars(select(ProfileVersion).order_by(ProfileVersion.version)).all()
         by_profile: dict[str, list[VersionRecord]] = {p.id: [] for p in profiles}
@@ -67,20 +67,26 @@ def _add(session: Session, history: History) -> None:
     session.flush()
 
 
+def _compared(session: Session, history: History) -> Restored:
+    """Return what restoring ``history`` over the profile here with its id comes to: nothing."""
+    last = history.versions[-1]
+    query = select(ProfileVersion).where(ProfileVersion.profile_id == history.id)
+    here = [version_record(r) for r in session.scalars(query.order_by(ProfileVersion.version))]
+    if _same(here, history.versions):
+        return Restored(history.id, last.name, "unchanged", "already here with the same history")
+    return Restored(
+        history.id,
+        last.name,
+        "conflict",
+        f"a profile with this id is here with another history (here {len(here)} versions, "
+        f"in the file {len(history.versions)}); it was left as it is",
+    )
+
+
 def _restore_one(session: Session, history: History) -> Restored:
     last = history.versions[-1]
     if session.get(Profile, history.id) is not None:
-        query = select(ProfileVersion).where(ProfileVersion.profile_id == history.id)
-        here = [version_record(r) for r in session.scalars(query.order_by(ProfileVersion.version))]
-        if _same(here, history.versions):
-            return Restored(history.id, last.name, "unchanged", "already here with the same history")
-        return Restored(
-            history.id,
-            last.name,
-            "conflict",
-            f"a profile with this id is here with another history (here {len(here)} versions, "
-            f"in the file {len(history.versions)}); it was left as it is",
-        )
+        return _compared(session, history)
     if not last.retires:
         taken = select(Profile.id).where(Profile.name_key == name_key(last.name), Profile.retired.is_(False))
         holder = session.scalars(taken).first()
@@ -92,9 +98,12 @@ def _restore_one(session: Session, history: History) -> Restored:
         with session.begin_nested():
             _add(session, history)
     except IntegrityError as exc:
-        if not is_name_clash(exc):
+        if is_name_clash(exc):
+            return Restored(history.id, last.name, "conflict", "a live profile here took its name; not added")
+        # Another import added this profile meanwhile (PostgreSQL: its insert waited for that one).
+        if session.get(Profile, history.id, populate_existing=True) is None:
             raise
-        return Restored(history.id, last.name, "conflict", "a live profile here took this name; not added")
+        return _compared(session, history)
     return Restored(history.id, last.name, "added", f"added with its {len(history.versions)} versions")
 
 

@@ -108,12 +108,26 @@ class Store:
         """Close the pool's connections."""
         self.engine.dispose()
 
-    @contextmanager
-    def reading(self) -> Iterator[Session]:
-        """Yield a session in a read transaction."""
+    def _ensure_migrated(self) -> None:
         if not self._ready:
-            self.migrate()
-        with Session(self.engine, expire_on_commit=False) as session, session.begin():
+            with self._lock:
+                ready = self._ready
+            if not ready:
+                self.migrate()
+
+    @contextmanager
+    def reading(self, snapshot: bool = False) -> Iterator[Session]:
+        """Yield a session in a read transaction.
+
+        ``snapshot``: every query of it sees the database as of its first (PostgreSQL:
+        repeatable read; an SQLite read transaction always does), for reads of several
+        tables that must agree, such as an export.
+        """
+        self._ensure_migrated()
+        engine = self.engine
+        if snapshot and engine.dialect.name == "postgresql":
+            engine = engine.execution_options(isolation_level="REPEATABLE READ")
+        with Session(engine, expire_on_commit=False) as session, session.begin():
             yield session
 
     @contextmanager
@@ -123,8 +137,7 @@ class Store:
         A live-name clash the index reports (two writers racing for a name) is
         :class:`NameTakenError`.
         """
-        if not self._ready:
-            self.migrate()
+        self._ensure_migrated()
         try:
             with Session(self._writer, expire_on_commit=False) as session, session.begin():
                 yield session

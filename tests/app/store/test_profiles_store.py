@@ -5,6 +5,7 @@ from __future__ import annotations
 import threading
 from collections.abc import Iterator
 from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
 from typing import Any
 
 import pytest
@@ -13,6 +14,7 @@ from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
 from app.store import NameTakenError, NotFoundError, RetiredError, StaleVersionError, Store, database_url
+from app.store.backup import histories, restore
 from app.store.profiles import is_name_clash, now
 from app.store.tables import Profile, name_key
 from tests.live import ROOT
@@ -195,3 +197,23 @@ def test_no_update_is_lost_when_writers_retry(store: Store) -> None:
     versions = store.versions(made.id)
     assert [v.version for v in versions] == list(range(1, 42))
     assert [v.document["count"] for v in versions] == list(range(41))  # each change built on the last
+
+
+def test_imports_of_one_backup_racing_add_each_profile_once(store: Store, tmp_path: Path) -> None:
+    """Two restores of the same histories at once: each profile is added by one and found by the other."""
+    source = Store(database_url_of(f"sqlite:///{tmp_path / 'source.sqlite3'}"))
+    for k in range(6):
+        made = source.create(f"Exo {k}", _doc(f"Exo {k}"), "anna")
+        source.update(made.id, 1, f"Exo {k}", _doc(f"Exo {k}", notes="2"), None)
+    items = histories(source)
+    start = threading.Barrier(2)
+
+    def run(_: int) -> list[str]:
+        start.wait()
+        return [done.outcome for done in restore(store, items)]
+
+    with ThreadPoolExecutor(2) as pool:
+        first, second = pool.map(run, range(2))
+    assert all(sorted(pair) == ["added", "unchanged"] for pair in zip(first, second, strict=True))
+    assert [(h.id, len(h.versions)) for h in histories(store)] == [(h.id, 2) for h in items]
+    source.close()
