@@ -183,7 +183,8 @@ def test_bad_input_is_refused_naming_its_field(
 
 
 def test_a_motor_below_the_bounds_says_what_it_gives_at_the_joint(refusing: TestClient) -> None:
-    problem = _refused(refusing.post(DEVICES, json=REFUSED[7][0]), 422, "actuators.knee.motor.peak_torque_nm")
+    body = profile(actuators={"knee": {"motor": TOO_SMALL}})
+    problem = _refused(refusing.post(DEVICES, json=body), 422, "actuators.knee.motor.peak_torque_nm")
     assert "0.045 N·m at the knee" in problem["errors"][0]["message"]  # 0.001 x 50 x 0.9
     assert "mN·m" in problem["errors"][0]["message"]
 
