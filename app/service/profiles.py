@@ -72,7 +72,7 @@ def known_id(profile_id: str) -> str:
 
 
 @contextmanager
-def _refusals(profile_id: str | None = None, name: str | None = None) -> Iterator[None]:
+def _refusals(name: str | None = None) -> Iterator[None]:
     """Turn the store's refusals inside the block into problems naming their fields."""
     try:
         yield
@@ -190,20 +190,21 @@ def change(
     """Return ``profile_id`` at its new version holding ``profile``, if ``If-Match`` names the current one."""
     expected = expected_version(if_match, known_id(profile_id), required=True)
     stored = document(profile)
-    with _refusals(profile_id, profile.name):
+    with _refusals(profile.name):
         return profile_out(store.update(profile_id, expected or 0, profile.name, stored, made_by))
 
 
 def retire(store: Store, profile_id: str, if_match: str | None, made_by: str | None) -> DeviceProfileOut:
     """Return ``profile_id`` retired (by a new version; its versions kept). ``If-Match`` guards if given."""
     expected = expected_version(if_match, known_id(profile_id), required=False)
-    with _refusals(profile_id):
+    with _refusals():
         return profile_out(store.retire(profile_id, expected, made_by))
 
 
 def read(store: Store, profile_id: str) -> DeviceProfileOut:
     """Return ``profile_id`` at its current version, retired or not."""
-    with _refusals(known_id(profile_id)):
+    known_id(profile_id)
+    with _refusals():
         return profile_out(store.get(profile_id))
 
 
@@ -214,7 +215,8 @@ def listed(store: Store, include_retired: bool = False) -> DeviceProfileList:
 
 def versions(store: Store, profile_id: str) -> DeviceProfileVersions:
     """Return every version of ``profile_id``, version 1 first."""
-    with _refusals(known_id(profile_id)):
+    known_id(profile_id)
+    with _refusals():
         return DeviceProfileVersions(
             id=profile_id, versions=[version_out(v) for v in store.versions(profile_id)]
         )
@@ -222,7 +224,8 @@ def versions(store: Store, profile_id: str) -> DeviceProfileVersions:
 
 def version(store: Store, profile_id: str, number: int) -> DeviceProfileVersionOut:
     """Return version ``number`` of ``profile_id``."""
-    with _refusals(known_id(profile_id)):
+    known_id(profile_id)
+    with _refusals():
         return version_out(store.version(profile_id, number))
 
 
@@ -232,6 +235,7 @@ def profile_in(store: Store, profile_id: str) -> tuple[DeviceProfileOut, DeviceP
     The fit (``POST /api/v1/devices/{id}/fit``) starts here: the device to wear is
     ``[1].device``, the actuators per joint ``[1].actuators``, the version ``[0].version``.
     """
-    with _refusals(known_id(profile_id)):
+    known_id(profile_id)
+    with _refusals():
         record = store.get(profile_id)
     return profile_out(record), DeviceProfileIn.model_validate(record.current.document)
