@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 
 from estimator.estimate.device_split import DeviceLines
 from estimator.mechanics.dynamics import STANDARD_GRAVITY, FloatArray
-from estimator.mechanics.peaks import grid_peaks
+from estimator.mechanics.peaks import line_peaks
 from estimator.motion.unit_rise import UnitRise
 
 #: Validity envelope the law is fitted over and tested on (issue #2).
@@ -105,8 +105,8 @@ def fit_envelope(
     """
     ph = unit.phase(phase)
     a_grid, b_grid = ph.gravity[:, joint], ph.inertial[:, joint]
-    values = a_grid[:, None] + b_grid[:, None] * lam[None, :]  # (n, lambdas)
-    _, peak, index = (x[0] for x in grid_peaks(ph.s, values[None]))
+    # grid_peaks of every instant's line at every lambda, on the few that lead somewhere.
+    peak, index = line_peaks(a_grid, b_grid, lam)
     # Each line is the exact moment of the grid instant nearest the peak: never above the
     # dynamics, below them by the parabola's refinement only (5e-9). Signed to be positive.
     sign = np.sign(peak)
@@ -134,11 +134,14 @@ def _greedy(
     Each round adds the line of the lambda where the envelope falls furthest short.
     """
     chosen: list[int] = []
+    kept: list[list[float]] = [[] for _ in columns]  # each chosen line's coefficients, rounded once
     worst = 0
     while True:
         chosen.append(worst)
         idx = np.array(chosen)
-        rounded = [np.array([_round(v) for v in column[idx]]) for column in columns]
+        for column, values in zip(columns, kept, strict=True):
+            values.append(_round(float(column[worst])))
+        rounded = [np.array(values) for values in kept]
         envelope = np.max(_lines(rounded, ratio, lam), axis=-1)
         # A joint the motion never loads (truth 0) is matched exactly by a zero line.
         shortfall = np.abs(truth - envelope) / np.maximum(truth, np.finfo(float).tiny)

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
+from typing import Final
 
 import numpy as np
 from numpy.typing import NDArray
@@ -88,6 +89,67 @@ def grid_peaks(s: FloatArray, values: FloatArray) -> tuple[FloatArray, FloatArra
     shape = (*values.shape[:-2], k)
     s_star = s[index] + offset * (s[1] - s[0])
     return s_star.reshape(shape), (sign * peak).reshape(shape), index.reshape(shape)
+
+
+#: Lines within this share of the largest |a| + lambda |b| of the family's envelope are kept as
+#: candidates: far above rounding (some 1e-16), so a line a float comparison could rank first
+#: is never left out. [-]
+LEAD_TOLERANCE: Final = 1e-9
+#: Lambdas at which the lines leading somewhere in a range are first sought. [-]
+_PROBES: Final = 9
+
+
+def line_peaks(a: FloatArray, b: FloatArray, lam: FloatArray) -> tuple[FloatArray, IndexArray]:
+    """Return (value*, i*) of the lines a_i + lambda b_i at each ``lam``: :func:`grid_peaks` of their values.
+
+    ``a``, ``b`` are (n,) on a uniform grid of instants, ``lam`` (k,); each (k,). The same
+    numbers as ``grid_peaks(s, a[:, None] + b[:, None] * lam)`` (its value and index), bit for
+    bit, with only the instants that can lead somewhere over ``lam`` evaluated at every
+    lambda (:func:`leading_instants`) and the refinement's neighbours.
+    """
+    ordered = np.sort(lam)
+    probes = ordered[np.unique(np.linspace(0, len(lam) - 1, _PROBES).round().astype(np.intp))]
+    rows = leading_instants(a, b, probes)
+    # (k, candidates), each a + b lambda; summed in place, since numpy's check before it
+    # reuses a temporary this large costs more than the sum.
+    values = b[rows] * lam[:, None]
+    values += a[rows]
+    index = rows[np.argmax(np.abs(values), axis=1)]  # the candidates in order: ties go first
+    near = around(index, len(a))
+    y = np.abs(a[near] + b[near] * lam[:, None])
+    _, peak = parabola(y[:, 0], y[:, 1], y[:, 2])
+    return np.asarray(np.sign(a[index] + b[index] * lam) * peak), np.asarray(index)
+
+
+def leading_instants(a: FloatArray, b: FloatArray, probes: FloatArray) -> IndexArray:
+    """Return, in order, the instants whose |a_i + lambda b_i| can be largest in the probes' range.
+
+    ``probes`` (m,) are sorted lambdas, their first and last the range's ends. Each |line|
+    is the larger of a line and its negative. H, the upper envelope of the lines leading at
+    the probes, lies under the family's envelope E everywhere; a line that leads at some
+    lambda reaches E there, so it reaches H. |a_i + lambda b_i| - H is the larger of two
+    concave piecewise-linear functions whose kinks are H's, so its largest value over the
+    range is at an end or a kink of H: testing those few lambdas is exact. A line short of
+    H there by more than :data:`LEAD_TOLERANCE` of the family's scale leads nowhere in the
+    range, rounding included.
+    """
+    lo, hi = float(probes[0]), float(probes[-1])
+    values = a[:, None] + b[:, None] * probes
+    top = np.argmax(np.abs(values), axis=0)
+    sign = np.sign(values[top, np.arange(len(probes))])
+    la, lb = sign * a[top], sign * b[top]  # the probes' leading lines, signed to lead
+    scale = float(np.abs(a).max() + max(abs(lo), abs(hi)) * np.abs(b).max())
+    slack = LEAD_TOLERANCE * scale
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cross = ((la[:, None] - la[None, :]) / (lb[None, :] - lb[:, None])).ravel()
+    cross = cross[(cross > lo) & (cross < hi)]
+    # H's kinks: the crossings where both lines are on H (within rounding; more costs nothing).
+    on = la + lb * cross[:, None]
+    cross = cross[(on >= on.max(axis=1, keepdims=True) - slack).sum(axis=1) >= 2]
+    at = np.concatenate([[lo, hi], cross])
+    envelope = (la + lb * at[:, None]).max(axis=1)
+    reach = np.abs(a[:, None] + b[:, None] * at)
+    return np.flatnonzero((reach >= envelope - slack).any(axis=1))
 
 
 def upper_envelope(a: FloatArray, b: FloatArray) -> tuple[IndexArray, FloatArray]:
