@@ -11,11 +11,10 @@ lambda = H / (g T^2), the motor-shaft torque of one actuator is
 with A the assist fraction, k the rating's factor per unit of assist (share x safety
 factor, :class:`estimator.estimate.rating.Rating`), n eta the gear
 (:func:`estimator.estimate.rating.reduction`), J the rotor inertia and q'' = d^2q/ds^2; the
-motor speed is omega_i = n |q'_i| / T. The check's peak, cycle RMS, speed, torque-speed and
-power figures are the same reductions of these samples as in ``check_motor`` (the same
-grid, the same Simpson rule, the same torque-speed line,
-:func:`estimator.sizing.duty.speed_limited_torque`), here for many phase-2 durations at once;
-the tests hold them equal to ``check_motor``'s to rounding.
+motor speed is omega_i = n |q'_i| / T. The check's figures are
+:func:`estimator.sizing.duty.shaft_needs` of these samples, the one reduction
+``check_motor`` makes of an estimate's (peak, cycle RMS by the same Simpson rule, speed,
+torque-speed share, power), here for many phase-2 durations at once.
 
 Two exact inversions follow from the lines:
 
@@ -37,7 +36,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from functools import cached_property, lru_cache
+from functools import cached_property
 from typing import Final
 
 import numpy as np
@@ -55,24 +54,20 @@ from estimator.joints import JOINTS, LOADED
 from estimator.mechanics.dynamics import FloatArray, gravity_moments
 from estimator.mechanics.peaks import IndexArray, grid_peaks
 from estimator.motion.scenario import Scenario
-from estimator.sizing.duty import TORQUE_SPEED_CAP, DutyCycle, Motor, speed_limited_torque
+from estimator.sizing.duty import (
+    DutyCycle,
+    Motor,
+    ShaftSamples,
+    capacities,
+    cycle_times,
+    rise_integral,
+    shaft_needs,
+    speed_limited_torque,
+    speed_share,
+)
 
 #: Phase-2 ranges wider than this ratio are searched on every instant, not their leaders. [-]
 WIDE_RANGE: Final = 2.0
-
-
-@lru_cache(maxsize=8)
-def simpson_weights(n: int) -> FloatArray:
-    """Return composite Simpson weights on n (odd) uniform instants of s in [0, 1]. (n,)
-
-    ``weights @ y`` is ``scipy.integrate.simpson(y, x=s)`` on that grid (the tests hold them
-    equal), one product instead of a call per pace.
-    """
-    w = np.full(n, 2.0)
-    w[1::2] = 4.0
-    w[0] = w[-1] = 1.0
-    weights: FloatArray = w / (3.0 * (n - 1))
-    return weights
 
 
 @dataclass(frozen=True)
@@ -172,66 +167,35 @@ class JointLoads:
         return x, r, omega
 
     def used(self, torque: FloatArray, omega: FloatArray) -> FloatArray:
-        """Return the share of the torque available at each speed that ``torque`` takes, as check_motor.
-
-        Where no torque is available (at or past the top speed) the share is
-        :data:`~estimator.sizing.duty.TORQUE_SPEED_CAP`, or 0 where none is needed.
-        """
-        available = speed_limited_torque(self.motor.peak_torque_nm, self.motor.max_speed_rpm, omega)
-        magnitude = np.abs(torque)
-        some = available > 0.0
-        share = np.divide(magnitude, available, out=np.full_like(magnitude, TORQUE_SPEED_CAP), where=some)
-        share[~some & (magnitude == 0.0)] = 0.0
-        return np.asarray(np.minimum(share, TORQUE_SPEED_CAP))
+        """Return the share of the torque available at each speed that ``torque`` takes, as check_motor."""
+        return speed_share(torque, omega, self.motor)
 
     def needs(self, phase2_s: FloatArray, assist: float) -> dict[str, FloatArray]:
         """Return each check's need at each phase-2 duration ``phase2_s`` (k,), at ``assist``. (k,) each
 
-        The names and units of :func:`estimator.sizing.duty.check_motor`'s checks (motor
-        shaft; "torque_speed" a share of 1); "power_w" only with a power limit.
+        :func:`estimator.sizing.duty.shaft_needs` of the shaft's samples at those paces: the
+        names and units of :func:`estimator.sizing.duty.check_motor`'s checks (motor shaft;
+        "torque_speed" a share of 1), "power_w" only with a power limit, NaN cycle RMS where
+        the cycle leaves no time to sit.
         """
-        t1 = np.array([self.scenario.phase1_duration_s])
-        x1, r1, w1 = self.shaft(1, t1)
+        t1 = self.scenario.phase1_duration_s
+        x1, r1, w1 = self.shaft(1, np.array([t1]))
         x2, r2, w2 = self.shaft(2, phase2_s)
-        tq1, tq2 = assist * x1 - r1, assist * x2 - r2
-        out = {
-            "peak_torque_nm": np.maximum(np.abs(tq1).max(axis=1), np.abs(tq2).max(axis=1)),
-            "cycle_rms_torque_nm": self._cycle_rms(tq1, tq2, t1[0], phase2_s, assist),
-            "speed_rpm": np.maximum(w1.max(axis=1), w2.max(axis=1)) * RPM_PER_RAD_S,
-            "torque_speed": np.maximum(self.used(tq1, w1).max(axis=1), self.used(tq2, w2).max(axis=1)),
-        }
-        if self.motor.max_power_w is not None:
-            out["power_w"] = np.maximum((np.abs(tq1) * w1).max(axis=1), (np.abs(tq2) * w2).max(axis=1))
-        return out
-
-    def _cycle_rms(
-        self, tq1: FloatArray, tq2: FloatArray, t1: float, t2: FloatArray, assist: float
-    ) -> FloatArray:
-        """Return the cycle RMS of the shaft torque at each pace; NaN where no time is left to sit. [N*m]"""
-        duty = self.duty
-        period = 3600.0 / duty.rises_per_hour
-        repeats = 2.0 if duty.include_sit_down else 1.0
-        sitting = period - (t1 + t2) * repeats - duty.standing_dwell_s
-        w = simpson_weights(tq1.shape[1])
-        moving = ((tq1 * tq1) @ w * t1 + (tq2 * tq2) @ w * t2) * repeats
+        s1, s2 = (ph.s for ph in self.scenario.unit.phases)
         stand, seat = self.still_moments
         load = self.load * assist
-        still = (stand * load) ** 2 * duty.standing_dwell_s + (seat * load) ** 2 * sitting
-        rms = np.sqrt(np.maximum(moving + still, 0.0) / period)
-        return np.asarray(np.where(sitting >= 0.0, rms, np.nan))
+        samples = ShaftSamples(
+            torque=[assist * x1 - r1, assist * x2 - r2],
+            omega=[w1, w2],
+            time=[s1 * t1, s2 * phase2_s[:, None]],
+            still=(np.asarray(stand * load), np.asarray(seat * load)),
+            duration_s=t1 + phase2_s,
+        )
+        return shaft_needs(samples, self.motor, self.duty)
 
     def capacities(self) -> dict[str, float]:
         """Return each check's capacity, as check_motor's (motor shaft; "torque_speed" 1)."""
-        m = self.motor
-        out = {
-            "peak_torque_nm": m.peak_torque_nm,
-            "cycle_rms_torque_nm": m.continuous_torque_nm,
-            "speed_rpm": m.max_speed_rpm,
-            "torque_speed": 1.0,
-        }
-        if m.max_power_w is not None:
-            out["power_w"] = m.max_power_w
-        return out
+        return capacities(self.motor)
 
     def margins(self, phase2_s: FloatArray, assist: float) -> dict[str, FloatArray]:
         """Return each check's margin (capacity - need) / capacity at each phase-2 duration. [-], (k,) each
@@ -334,15 +298,15 @@ class JointLoads:
     def _rms_interval(self) -> tuple[float, float] | None:
         """Return the assists whose cycle RMS stays within the continuous torque, or None."""
         duty, phases = self.duty, self.own_pace
-        period = 3600.0 / duty.rises_per_hour
-        repeats = 2.0 if duty.include_sit_down else 1.0
-        sitting = period - (phases[0][0] + phases[1][0]) * repeats - duty.standing_dwell_s
+        period, sitting = cycle_times(phases[0][0] + phases[1][0], duty)
         if sitting < 0.0:
             return None
-        w = simpson_weights(len(self.phases[0].a))
-        xx = xr = rr = 0.0
-        for t, x, r, _ in phases:
-            xx, xr, rr = xx + t * float((x * x) @ w), xr + t * float((x * r) @ w), rr + t * float((r * r) @ w)
+        repeats = 2.0 if duty.include_sit_down else 1.0
+        # The cycle RMS's rule (check_motor's) on each product of the torque's terms.
+        times = [ph.s * t for ph, (t, *_) in zip(self.scenario.unit.phases, phases, strict=True)]
+        xx = float(rise_integral([x * x for _, x, _, _ in phases], times, axis=-1))
+        xr = float(rise_integral([x * r for _, x, r, _ in phases], times, axis=-1))
+        rr = float(rise_integral([r * r for _, _, r, _ in phases], times, axis=-1))
         stand, seat = self.still_moments
         still = (stand * self.load) ** 2 * duty.standing_dwell_s + (seat * self.load) ** 2 * sitting
         return quadratic_interval(

@@ -23,7 +23,9 @@ limit T_peak (1 - |omega_motor| / omega_max) (and under max_power_w if given).
 
 from __future__ import annotations
 
+import functools
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Final
 
@@ -80,9 +82,13 @@ def _phase_samples(result: Estimate) -> list[tuple[FloatArray, FloatArray, Float
     return out
 
 
-def _integral(values: list[FloatArray], times: list[FloatArray]) -> FloatArray:
-    """Integral over the rise, phase by phase (Simpson's rule on each phase's grid)."""
-    return np.asarray(sum(simpson(v, x=t, axis=0) for v, t in zip(values, times, strict=True)))
+def rise_integral(values: Sequence[FloatArray], times: Sequence[FloatArray], axis: int = 0) -> FloatArray:
+    """Return the integral over the rise, phase by phase: Simpson's rule on each phase's grid.
+
+    ``values`` and ``times`` per phase, sampled along ``axis`` (``times`` as ``values`` or
+    1-D along it).
+    """
+    return np.asarray(sum(simpson(v, x=t, axis=axis) for v, t in zip(values, times, strict=True)))
 
 
 def _still_moments(result: Estimate) -> tuple[FloatArray, FloatArray]:
@@ -101,16 +107,29 @@ def dwells(duration_s: float, duty: DutyCycle) -> tuple[float, float]:
     InputError
         When the cycle is shorter than its rise, sit-down and standing dwell.
     """
-    period = 3600.0 / duty.rises_per_hour
-    moving = duration_s * (2.0 if duty.include_sit_down else 1.0)
-    sitting = period - moving - duty.standing_dwell_s
+    period, sitting = cycle_times(duration_s, duty)
     if sitting < 0.0:
+        moving = duration_s * _repeats(duty)
         raise InputError(
             "duty_cycle.rises_per_hour",
             f"{duty.rises_per_hour:g} rises per hour leave no time to sit: each cycle needs "
             f"{moving + duty.standing_dwell_s:.1f} s for rising, standing and sitting down",
         )
-    return period, sitting
+    return period, float(sitting)
+
+
+def cycle_times(duration_s: Value, duty: DutyCycle) -> tuple[float, Value]:
+    """Return the cycle's period [s] and the sitting dwell [s] a rise of ``duration_s`` leaves.
+
+    For one rise or an array of them; the dwell is negative where no time is left to sit.
+    """
+    period = 3600.0 / duty.rises_per_hour
+    return period, period - duration_s * _repeats(duty) - duty.standing_dwell_s
+
+
+def _repeats(duty: DutyCycle) -> float:
+    """Return how many times a cycle moves through the rise: 2 with the sit-down. [-]"""
+    return 2.0 if duty.include_sit_down else 1.0
 
 
 def cycle(result: Estimate, duty: DutyCycle) -> Cycle:
@@ -125,7 +144,7 @@ def cycle(result: Estimate, duty: DutyCycle) -> Cycle:
     phases = _phase_samples(result)
     times = [t for t, *_ in phases]
     stand, seat = _still_moments(result)
-    rise_sq = _integral([m**2 for _, m, _, _ in phases], times) * (2.0 if duty.include_sit_down else 1.0)
+    rise_sq = rise_integral([m**2 for _, m, _, _ in phases], times) * _repeats(duty)
     rms = np.sqrt((rise_sq + stand**2 * duty.standing_dwell_s + seat**2 * sitting) / period)
     power = [-m * qd for _, m, qd, _ in phases]
     factor = result.request.rating.factor
@@ -206,7 +225,15 @@ class MotorCheck:
 
 
 def check_motor(result: Estimate, duty: DutyCycle, motor: Motor, joint: str) -> MotorCheck:
-    """Return how ``motor`` fares driving ``joint`` of one actuator through ``duty``."""
+    """Return how ``motor`` fares driving ``joint`` of one actuator through ``duty``.
+
+    ``result`` may be a recorded rise: its samples are read phase by phase, on their own times.
+
+    Raises
+    ------
+    InputError
+        When the cycle is shorter than its rise, sit-down and standing dwell (:func:`dwells`).
+    """
     j = JOINTS.index(joint)
     phases = _phase_samples(result)
     stand, seat = _still_moments(result)
@@ -215,30 +242,98 @@ def check_motor(result: Estimate, duty: DutyCycle, motor: Motor, joint: str) -> 
     # The rotor accelerates with the joint: extra torque in the joint angle's own direction,
     # which is minus the extensor (plantarflexor) sense of the reported moments.
     inertia = motor.rotor_inertia_kg_m2 * motor.gear_ratio
-    torques = [m[:, j] * load - inertia * qdd[:, j] for _, m, _, qdd in phases]
-    torque = np.concatenate(torques)
-    omega = np.concatenate([np.abs(qd[:, j]) * motor.gear_ratio for _, _, qd, _ in phases])
-    period, sitting = dwells(result.scenario.duration_s, duty)
-    repeats = 2.0 if duty.include_sit_down else 1.0
-    moving_sq = float(_integral([tq**2 for tq in torques], [t for t, *_ in phases])) * repeats
-    still_sq = (stand[j] * load) ** 2 * duty.standing_dwell_s + (seat[j] * load) ** 2 * sitting
-    rms = math.sqrt((moving_sq + still_sq) / period)
-    available = speed_limited_torque(motor.peak_torque_nm, motor.max_speed_rpm, omega)
-    # Share of the torque available at each instant's speed; where the speed passes the top
-    # speed none is available, and the share is capped at TORQUE_SPEED_CAP (the speed check
-    # fails there too).
-    safe = np.where(available > 0, available, 1.0)
-    used = np.where(available > 0, np.abs(torque) / safe, np.where(np.abs(torque) > 0, TORQUE_SPEED_CAP, 0.0))
-    used = np.minimum(used, TORQUE_SPEED_CAP)
-    checks = {
-        "peak_torque_nm": _check(float(np.max(np.abs(torque))), motor.peak_torque_nm),
-        "cycle_rms_torque_nm": _check(rms, motor.continuous_torque_nm),
-        "speed_rpm": _check(float(np.max(omega)) * RPM_PER_RAD_S, motor.max_speed_rpm),
-        "torque_speed": _check(float(np.max(used)), 1.0),
+    dwells(result.scenario.duration_s, duty)  # refuses a cycle with no time to sit
+    needs = shaft_needs(
+        ShaftSamples(
+            torque=[m[:, j] * load - inertia * qdd[:, j] for _, m, _, qdd in phases],
+            omega=[np.abs(qd[:, j]) * motor.gear_ratio for _, _, qd, _ in phases],
+            time=[t for t, *_ in phases],
+            still=(np.asarray(stand[j] * load), np.asarray(seat[j] * load)),
+            duration_s=np.asarray(result.scenario.duration_s),
+        ),
+        motor,
+        duty,
+    )
+    checks = {name: _check(float(needs[name]), cap) for name, cap in capacities(motor).items()}
+    return MotorCheck(checks=checks, passes=all(c.passes for c in checks.values()))
+
+
+@dataclass(frozen=True)
+class ShaftSamples:
+    """One actuator's motor shaft through a rise, per phase, for one rise or a batch of them.
+
+    Every array's leading axes (none for one rise) are the batch's, broadcast together;
+    its last the phase's grid instants.
+    """
+
+    #: Per phase, the motor-shaft torque at each instant; ndarray (..., n_p). [N*m]
+    torque: Sequence[FloatArray]
+    #: Per phase, the motor speed at each instant; ndarray (..., n_p). [rad/s]
+    omega: Sequence[FloatArray]
+    #: Per phase, each instant's time; ndarray (..., n_p) or (n_p,). [s]
+    time: Sequence[FloatArray]
+    #: The shaft torques holding the standing and the seated postures still; ndarray (...). [N*m]
+    still: tuple[FloatArray, FloatArray]
+    #: The whole rise; ndarray (...). [s]
+    duration_s: FloatArray
+
+
+def shaft_needs(samples: ShaftSamples, motor: Motor, duty: DutyCycle) -> dict[str, FloatArray]:
+    """Return each check's need of :func:`check_motor`, per rise of the batch. ndarray (...) each
+
+    "peak_torque_nm" max |torque|; "cycle_rms_torque_nm" the RMS over the cycle (the rise
+    and its sit-down by Simpson's rule on each phase's times, the dwells held still), NaN
+    where the cycle leaves no time to sit; "speed_rpm" the top motor speed; "torque_speed"
+    the largest share of the available torque used (:func:`speed_share`); and with a power
+    limit "power_w" max |torque| omega. The motor shaft's units.
+    """
+    torque, omega = samples.torque, samples.omega
+    magnitude = [np.abs(tq) for tq in torque]
+    period, sitting = cycle_times(samples.duration_s, duty)
+    moving_sq = rise_integral([tq**2 for tq in torque], samples.time, axis=-1) * _repeats(duty)
+    stand, seat = samples.still
+    still_sq = stand**2 * duty.standing_dwell_s + seat**2 * sitting
+    rms = np.sqrt(np.maximum(moving_sq + still_sq, 0.0) / period)
+
+    def largest(values: Sequence[FloatArray]) -> FloatArray:
+        return np.asarray(functools.reduce(np.maximum, [v.max(axis=-1) for v in values]))  # broadcast
+
+    needs = {
+        "peak_torque_nm": largest(magnitude),
+        "cycle_rms_torque_nm": np.asarray(np.where(np.asarray(sitting) >= 0.0, rms, np.nan)),
+        "speed_rpm": largest(omega) * RPM_PER_RAD_S,
+        "torque_speed": largest([speed_share(m, w, motor) for m, w in zip(magnitude, omega, strict=True)]),
     }
     if motor.max_power_w is not None:
-        checks["power_w"] = _check(float(np.max(np.abs(torque) * omega)), motor.max_power_w)
-    return MotorCheck(checks=checks, passes=all(c.passes for c in checks.values()))
+        needs["power_w"] = largest([m * w for m, w in zip(magnitude, omega, strict=True)])
+    return needs
+
+
+def speed_share(torque: FloatArray, omega: FloatArray, motor: Motor) -> FloatArray:
+    """Return the share of the torque available at each speed that |torque| takes (torque-speed line). [-]
+
+    Where the speed reaches the top speed none is available, and the share is capped at
+    :data:`TORQUE_SPEED_CAP` (the speed check fails there too), 0 where no torque is needed.
+    """
+    available = speed_limited_torque(motor.peak_torque_nm, motor.max_speed_rpm, omega)
+    magnitude = np.abs(torque)
+    some = available > 0.0
+    share = np.divide(magnitude, available, out=np.full_like(magnitude, TORQUE_SPEED_CAP), where=some)
+    share[~some & (magnitude == 0.0)] = 0.0
+    return np.asarray(np.minimum(share, TORQUE_SPEED_CAP))
+
+
+def capacities(motor: Motor) -> dict[str, float]:
+    """Return each check's capacity: what ``motor`` has (motor shaft; "torque_speed" 1)."""
+    out = {
+        "peak_torque_nm": motor.peak_torque_nm,
+        "cycle_rms_torque_nm": motor.continuous_torque_nm,
+        "speed_rpm": motor.max_speed_rpm,
+        "torque_speed": 1.0,
+    }
+    if motor.max_power_w is not None:
+        out["power_w"] = motor.max_power_w
+    return out
 
 
 def smallest_passing(result: Estimate, duty: DutyCycle, motors: list[Motor]) -> dict[str, str | None]:

@@ -1,4 +1,4 @@
-"""The fit's array form of the motor check against check_motor itself, and its exact inversions."""
+"""The fit's loads over many paces, and their exact inversions (the checks' figures: test_duty)."""
 
 from __future__ import annotations
 
@@ -7,16 +7,15 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from scipy.integrate import simpson
 
-from estimator.estimate.compute import Estimate, estimate
+from estimator.estimate.compute import Estimate
 from estimator.estimate.inputs import scenario_of
 from estimator.estimate.rating import Rating
 from estimator.fit import DeviceProfile, JointActuators
 from estimator.fit.intervals import affine_interval, line_interval, quadratic_interval
-from estimator.fit.loads import JointLoads, simpson_weights
+from estimator.fit.loads import JointLoads
 from estimator.motion.scenario import Scenario
-from estimator.sizing.duty import DutyCycle, check_motor
+from estimator.sizing.duty import DutyCycle
 from tests.estimator.fit.conftest import DRIVE_WITH_ROTOR, EXOSKELETON, MAN
 
 #: Two actuators per leg at the knee, a rotor and a power limit: every term of the check shows.
@@ -39,31 +38,6 @@ def _loads(scenario: Scenario) -> list[JointLoads]:
 def _rated(result: Estimate, rating: Rating) -> Estimate:
     """Return ``result`` with another rating: what check_motor reads of it."""
     return replace(result, request=replace(result.request, rating=rating))
-
-
-def test_simpson_weights_are_scipys_rule() -> None:
-    s = np.linspace(0.0, 1.0, 1025)
-    y = np.cos(7.0 * s) + s**3
-    assert float(simpson_weights(1025) @ y) == pytest.approx(float(simpson(y, x=s)), rel=1e-14)
-
-
-@pytest.mark.parametrize("assist", [1.0, 0.6])
-def test_every_need_is_check_motors_at_every_pace(assist: float) -> None:
-    request = PROFILE.worn_by(MAN, assist)
-    paces = np.array([0.9, 1.3, 2.0])
-    for loads in _loads(scenario_of(request)):
-        needs = loads.needs(paces, assist)
-        for k, t2 in enumerate(paces.tolist()):
-            result = _rated(
-                estimate(replace(request, phase2_duration_s=t2)), PROFILE.rating(loads.joint, assist)
-            )
-            checks = check_motor(result, DUTY, DRIVE_WITH_ROTOR, loads.joint).checks
-            assert set(checks) == set(needs)
-            for name, check in checks.items():
-                assert needs[name][k] == pytest.approx(check.need, rel=1e-12), (loads.joint, t2, name)
-            for name in ("torque_speed", "power_w"):
-                narrow = loads.pace_need(name, np.array([t2, 1.01 * t2]), assist)
-                assert narrow[0] == pytest.approx(checks[name].need, rel=1e-12), (loads.joint, t2, name)
 
 
 def test_the_leaders_keep_the_largest_value() -> None:

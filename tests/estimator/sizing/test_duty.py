@@ -15,7 +15,15 @@ from estimator.estimate.inputs import EstimateInput
 from estimator.estimate.rating import RPM_PER_RAD_S, Rating
 from estimator.joints import JOINTS
 from estimator.mechanics.dynamics import gravity_moments, joint_moments
-from estimator.sizing.duty import DutyCycle, Motor, check_motor, cycle, smallest_passing
+from estimator.sizing.duty import (
+    DutyCycle,
+    Motor,
+    ShaftSamples,
+    check_motor,
+    cycle,
+    shaft_needs,
+    smallest_passing,
+)
 
 DUTY = DutyCycle(rises_per_hour=24.0, standing_dwell_s=45.0)
 
@@ -224,3 +232,40 @@ def test_the_duty_cycle_carries_the_device(result: Estimate) -> None:
     just = replace(big, peak_torque_nm=1.001 * need)
     assert check_motor(result, DUTY, just, "knee").passes
     assert not check_motor(wearing, DUTY, just, "knee").passes
+
+
+def test_shaft_needs_by_hand() -> None:
+    # Phase 1: 1 s of a constant 2 N*m at 100 rad/s; phase 2: 2 s of a torque growing as
+    # 3 t (t from 0), at 200 rad/s, in a batch of two rises, the second at half the torque
+    # of phase 2. Simpson's rule is exact for t^2: the phases' squared integrals are 4 and
+    # 9 * 8 / 3 = 24 (6 for the second rise).
+    motor = Motor("m", 1.0, 10.0, 6000.0, 1.0, max_power_w=2000.0)
+    s = np.linspace(0.0, 1.0, 9)
+    top = motor.max_speed_rpm / RPM_PER_RAD_S  # [rad/s]
+    duty = DutyCycle(rises_per_hour=360.0, standing_dwell_s=2.0)  # a 10 s cycle, 2 s standing
+    samples = ShaftSamples(
+        torque=[np.full((1, 9), 2.0), np.array([[3.0], [1.5]]) * (2.0 * s)],
+        omega=[np.full((1, 9), 100.0), np.full((2, 9), 200.0)],
+        time=[s, 2.0 * s],
+        still=(np.asarray(0.5), np.asarray(1.0)),
+        duration_s=np.array([3.0, 3.0]),
+    )
+    needs = shaft_needs(samples, motor, duty)
+    # Moving twice (the sit-down), standing 2 s at 0.5, sitting 10 - 6 - 2 = 2 s at 1.
+    rms = np.sqrt((2.0 * np.array([4.0 + 24.0, 4.0 + 6.0]) + 0.25 * 2.0 + 1.0 * 2.0) / 10.0)
+    np.testing.assert_allclose(needs["cycle_rms_torque_nm"], rms, rtol=1e-14)
+    np.testing.assert_array_equal(needs["peak_torque_nm"], [6.0, 3.0])
+    np.testing.assert_allclose(needs["speed_rpm"], [200.0 * RPM_PER_RAD_S] * 2, rtol=1e-15)
+    # The largest share: phase 2's end, 6 N*m of 10 (1 - 200 / top), or phase 1's 2 of 10 (1 - 100 / top).
+    share = np.array([6.0, 3.0]) / (10.0 * (1.0 - 200.0 / top))
+    np.testing.assert_allclose(needs["torque_speed"], np.maximum(share, 2.0 / (10.0 * (1.0 - 100.0 / top))))
+    np.testing.assert_array_equal(needs["power_w"], [1200.0, 600.0])
+    # No time left to sit: no cycle RMS; one rise of the batch is the rise alone, bit for bit.
+    longer = replace(samples, duration_s=np.array([3.0, 5.0]))
+    assert np.isnan(shaft_needs(longer, motor, duty)["cycle_rms_torque_nm"][1])
+    one = replace(
+        samples, torque=[samples.torque[0][0], samples.torque[1][1]], omega=[w[0] for w in samples.omega]
+    )
+    alone = shaft_needs(replace(one, duration_s=np.asarray(3.0)), motor, duty)
+    for name, need in alone.items():
+        assert need == needs[name][1], name
