@@ -304,9 +304,8 @@ class JointLoads:
         repeats = 2.0 if duty.include_sit_down else 1.0
         # The cycle RMS's rule (check_motor's) on each product of the torque's terms.
         times = [ph.s * t for ph, (t, *_) in zip(self.scenario.unit.phases, phases, strict=True)]
-        xx = float(rise_integral([x * x for _, x, _, _ in phases], times, axis=-1))
-        xr = float(rise_integral([x * r for _, x, r, _ in phases], times, axis=-1))
-        rr = float(rise_integral([r * r for _, _, r, _ in phases], times, axis=-1))
+        products = [np.stack([x * x, x * r, r * r]) for _, x, r, _ in phases]
+        xx, xr, rr = rise_integral(products, times, axis=-1).tolist()
         stand, seat = self.still_moments
         still = (stand * self.load) ** 2 * duty.standing_dwell_s + (seat * self.load) ** 2 * sitting
         return quadratic_interval(

@@ -86,8 +86,15 @@ def rise_integral(values: Sequence[FloatArray], times: Sequence[FloatArray], axi
     """Return the integral over the rise, phase by phase: Simpson's rule on each phase's grid.
 
     ``values`` and ``times`` per phase, sampled along ``axis`` (``times`` as ``values`` or
-    1-D along it).
+    1-D along it). Phases of one shape (after broadcasting) go through one call of the rule,
+    which costs more than its sums on a phase's grid.
     """
+    if axis < 0:
+        together = np.broadcast_arrays(*values)
+        if len({v.shape for v in together}) == 1:
+            spans = [np.broadcast_to(t, v.shape) for t, v in zip(times, together, strict=True)]
+            per_phase = simpson(np.stack(together), x=np.stack(spans), axis=axis)
+            return np.asarray(sum(per_phase))
     return np.asarray(sum(simpson(v, x=t, axis=axis) for v, t in zip(values, times, strict=True)))
 
 
