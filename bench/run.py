@@ -271,8 +271,12 @@ def bench_defaults() -> None:
         print(f"defaults   75 kg 1.75 m {sex:6s} per leg [N*m/kg]: {text}")
 
 
+#: New patients the cold fit is timed on (the device's technician fits a new one each time).
+FIT_NEW_PATIENTS = 50
+
+
 def bench_fit(repeat: int) -> None:
-    """One device fit of the default man, warm (the patient fitted before), minimum of ``repeat``."""
+    """Device fits of new patients (cold: median and max) and of the one fitted before (warm, min)."""
     import timeit
 
     from estimator.device import Device, DevicePart
@@ -287,14 +291,28 @@ def bench_fit(repeat: int) -> None:
     drive = Motor("drive", 0.6, 2.5, 10_000.0, 120.0, 0.85, rotor_inertia_kg_m2=3.3e-5)
     profile = DeviceProfile(device, {"knee": JointActuators(drive), "hip": JointActuators(drive)})
     patient, duty = EstimateInput(75.0, 1.75, "male"), DutyCycle(rises_per_hour=20.0)
-    answer = fit(profile, patient, duty)  # warm: unit rises and the worn law cached
+    answer = fit(profile, patient, duty)  # the first ever: modules and tables loaded
+    # Each a patient never seen: their unit rises and worn law are derived in the fit.
+    rng = np.random.default_rng(27)
+    cold = []
+    for _ in range(FIT_NEW_PATIENTS):
+        new = EstimateInput(float(rng.uniform(50.0, 110.0)), float(rng.uniform(1.5, 1.9)), "male")
+        t = time.perf_counter()
+        fit(profile, new, duty)
+        cold.append(time.perf_counter() - t)
+    median, worst = statistics.median(cold), max(cold)
+    print(
+        f"fit        one device fit of a new patient in-process (50-110 kg, 1.5-1.9 m, 12 kg knee-hip "
+        f"exoskeleton, 2 drives): median {median * 1e3:.1f} ms, max {worst * 1e3:.1f} ms over "
+        f"{FIT_NEW_PATIENTS} patients " + budget(median < 0.010, "under 10 ms")
+    )
     request = profile.worn_by(patient, 1.0)
     fits = min(timeit.repeat(lambda: fit(profile, patient, duty), number=1, repeat=repeat))
     alone = min(timeit.repeat(lambda: estimate(request), number=1, repeat=repeat))
     print(
-        f"fit        one device fit in-process (75 kg man, 12 kg knee-hip exoskeleton, 2 drives): "
+        f"fit warm   the 75 kg man fitted again (his unit rises and worn law cached): "
         f"{fits * 1e3:.2f} ms (min of {repeat}; {'fits' if answer.fits else 'does not fit'}), of which its "
-        f"estimate {alone * 1e3:.2f} ms " + budget(fits < 0.010, "under 10 ms")
+        f"estimate {alone * 1e3:.2f} ms"
     )
 
 
