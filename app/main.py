@@ -28,6 +28,7 @@ from app.heavy import HeavyWork
 from app.middleware import ACCESS_LOG, Guard
 from app.settings import Settings, get_settings
 from app.store import Store, database_url
+from app.web import editing
 from app.web import router as web_router
 from app.web.templating import STATIC_DIR, TEMPLATES
 from estimator import __version__
@@ -145,6 +146,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             allow_headers=["Authorization", "Content-Type", "Accept", "If-Match"],
             expose_headers=["ETag", "Location"],
         )
+    # Inside the Guard (added last, so outermost): its limits and headers come first.
+    editing.install(app, settings)
     if settings.access_log:
         _configure_access_log()
     posts = _body_media_types(app)

@@ -22,6 +22,12 @@
 - ``STS_EDITOR_KEYS`` (empty): comma-separated ``label:key`` (or bare ``key``, labelled
   ``editor 1``, ``editor 2``, ...): who may change device profiles. Empty: changes only
   from the loopback address (:mod:`app.editors`).
+- ``STS_SECRET_KEY`` (empty): signs the pages' session cookie (the editor's sign-in and the
+  CSRF token), at least 32 characters. Empty: a random one made once and kept in
+  ``STS_DATA_DIR/secret-key`` (read by the owner alone), so sessions outlive a restart and
+  every worker signs alike (:mod:`app.web.editing`).
+- ``STS_HTTPS_ONLY`` (false): the session cookie is sent over HTTPS only (``Secure``); set it
+  where the service is served over HTTPS, as it should be wherever editors sign in.
 
 Tests pass a :class:`Settings` to :func:`app.main.create_app` instead of patching the
 environment; routes read the app's own through the :func:`app_settings` dependency.
@@ -57,6 +63,13 @@ class Settings(BaseSettings):
     database_url: str | None = Field(default=None, repr=False)  # may hold a password
     data_dir: Path = Path("data")
     editor_keys: Annotated[tuple[str, ...], NoDecode] = Field(default=(), repr=False)
+    secret_key: str | None = Field(default=None, min_length=32, repr=False)
+    https_only: bool = False
+
+    @field_validator("secret_key", mode="before")
+    @classmethod
+    def _unset_when_empty(cls, value: Any) -> Any:
+        return None if isinstance(value, str) and not value.strip() else value
 
     @field_validator("api_keys", "cors_origins", "editor_keys", mode="before")
     @classmethod
