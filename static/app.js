@@ -9,6 +9,7 @@
 // - the explicit phase durations are shown only for "Explicit phase durations";
 // - after Calculate the answer (results or the values to check) takes the focus;
 // - a Print button appears next to the downloads.
+// On a device profile's form, a joint's motor fields show only while the joint is ticked powered.
 (function () {
   "use strict";
   var KG_PER_LB = 0.45359237;
@@ -137,5 +138,17 @@
     section.querySelectorAll('input[name="' + name + '"]').forEach(function (el) {
       el.addEventListener("change", showDevice);
     });
+  });
+})();
+
+(function () {
+  "use strict";
+  document.querySelectorAll(".joint-actuator").forEach(function (joint) {
+    var powered = joint.querySelector('input[type="checkbox"]');
+    var fields = joint.querySelector(".motor-fields");
+    if (!powered || !fields) { return; }
+    function show() { fields.hidden = !powered.checked; }
+    show();
+    powered.addEventListener("change", show);
   });
 })();
