@@ -56,5 +56,7 @@ def refusal(
     if not within:
         return prefix + "peak", "Enter a peak torque no smaller than the continuous torque."
     suffix, label, unit = _BY_KEY.get(str(within[0]), _BY_KEY["peak_torque_nm"])
+    if err.get("type") == "missing":  # a motor needs it and it was left empty
+        return prefix + suffix, f"Enter {_noun(owner, label)}."
     scale = 0.01 if suffix == "eff" else 1.0  # the pages take per cent
     return prefix + suffix, page_message(err, schema, _noun(owner, label), scale, unit)

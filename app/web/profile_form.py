@@ -187,17 +187,26 @@ def combined(parts: Sequence[DevicePartIn]) -> DevicePartIn | None:
     inertia = None if all(i is None for i in inertias) else sum(i or 0.0 for i in inertias)
     centres = [p.com_from_joint_m for p in parts]
     if all(c is None for c in centres):
-        return DevicePartIn(segment=parts[0].segment, mass_kg=mass, inertia_kg_m2=inertia)
+        return DevicePartIn(
+            segment=parts[0].segment,
+            mass_kg=_digits(mass),
+            inertia_kg_m2=None if inertia is None else _digits(inertia),
+        )
     if any(c is None for c in centres) or mass <= 0.0:
         return None
     centre = sum(p.mass_kg * (p.com_from_joint_m or 0.0) for p in parts) / mass
     spread = sum(p.mass_kg * ((p.com_from_joint_m or 0.0) - centre) ** 2 for p in parts)
     return DevicePartIn(
         segment=parts[0].segment,
-        mass_kg=mass,
-        com_from_joint_m=centre,
-        inertia_kg_m2=(inertia or 0.0) + spread,
+        mass_kg=_digits(mass),
+        com_from_joint_m=_digits(centre),
+        inertia_kg_m2=_digits((inertia or 0.0) + spread),
     )
+
+
+def _digits(value: float) -> float:
+    """Return a combined value to 12 significant digits: 0.25 m, not the sums' 0.24999999999999997."""
+    return float(f"{value:.12g}")
 
 
 def _device_values(device: DeviceIn) -> tuple[dict[str, str], list[str]]:

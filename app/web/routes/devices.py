@@ -59,7 +59,11 @@ def found(back: str = "/devices") -> Iterator[None]:
 async def posted_form(request: Request, back: str) -> FormData:
     """Return the form a POST sent, once its CSRF token is the session's (403 otherwise)."""
     posted = await request.form()
-    check_csrf(request, posted, back)
+    try:
+        check_csrf(request, posted, back)
+    except RefusedError:
+        await posted.close()  # an upload sent with it is let go now
+        raise
     return posted
 
 
