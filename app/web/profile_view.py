@@ -54,7 +54,8 @@ def as_profile(stored: DeviceProfileOut | DeviceProfileVersionOut) -> DeviceProf
 
 
 def _with_unit(value: float, unit: str, scale: int = 1) -> str:
-    return f"{shown(value, scale)} {unit}".strip()
+    """Return a value and its unit as the pages write them: "2 kg", "90 %", and a ratio "100:1"."""
+    return f"{shown(value, scale)}{'' if unit.startswith(':') else ' '}{unit}".strip()
 
 
 def _device_rows(profile: DeviceProfileIn) -> list[Row]:

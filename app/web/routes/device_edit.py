@@ -48,7 +48,7 @@ def _form_page(
         **section_context(form.values),
     )
     page.update(
-        device_labels=KIND_LABELS, stale=None, merged=[], version=current.version if current else None
+        device_labels=KIND_LABELS, stale=None, merged=[], at_version=current.version if current else None
     )
     page.update(extra)
     response = render(request, "device_form.html", page, form.errors)
@@ -146,7 +146,7 @@ async def _not_saved(
     with found():
         current = await run_in_threadpool(profiles.read, store_of(request), profile_id)
     if profile is None or exc is None or _refused_name(form, exc):
-        return _form_page(request, form, current, version=version)
+        return _form_page(request, form, current, at_version=version)
     if current.retired:
         raise RefusedError(409, "retired", f"/devices/{profile_id}/history")
     if exc.problem.status != 412:

@@ -100,7 +100,7 @@ def version_page(request: Request, profile_id: str, number: int) -> Response:
     """Return one version of a profile, whole."""
     with found(f"/devices/{profile_id}/history"):
         answer = profiles.version(store_of(request), profile_id, number)
-    page = context(request, version=answer, rows=profile_view.rows(profile_view.as_profile(answer)))
+    page = context(request, record=answer, rows=profile_view.rows(profile_view.as_profile(answer)))
     return render(request, "device_version.html", page, {})
 
 

@@ -13,6 +13,7 @@ import pytest
 from bs4 import Tag
 from fastapi.testclient import TestClient
 
+from estimator import __version__
 from tests.app.api.device_profiles import client_on
 from tests.app.web.device_profile_pages import (
     DEVICES,
@@ -124,6 +125,7 @@ def test_an_edit_opens_at_the_current_version_and_saves_the_next(client: TestCli
     profile_id = created(client)
     edit = f"/devices/{profile_id}/edit"
     page = soup(client.get(edit))
+    assert text(page, "footer").startswith(f"STS Torque {__version__} ")  # the product's, not the profile's
     assert value(page, "input[name=version]") == "1"
     assert value(page, "#dev_shank_mass") == "1.5"
     assert value(page, "#hip_eff") == "90"
@@ -138,11 +140,12 @@ def test_an_edit_opens_at_the_current_version_and_saves_the_next(client: TestCli
     assert isinstance(newest, Tag)
     rows = [[c.get_text(strip=True) for c in tr.select("th, td")] for tr in newest.select("tbody tr")]
     assert rows == [
-        ["Knee gear ratio", "100 :1", "120 :1"],
+        ["Knee gear ratio", "100:1", "120:1"],
         ["Notes", "Left thigh strap replaced.", "New gearbox."],
     ]
     first = soup(client.get(f"/devices/{profile_id}/versions/1"))
-    assert text(first, "#version tr[data-key='knee.ratio'] td") == "100 :1"
+    assert text(first, "footer").startswith(f"STS Torque {__version__} ")
+    assert text(first, "#version tr[data-key='knee.ratio'] td") == "100:1"
 
 
 def test_an_edit_made_on_a_version_someone_changed_is_not_saved(client: TestClient) -> None:
