@@ -17,8 +17,9 @@ Keys are compared in constant time, every key each time.
 
 Behind a reverse proxy on the same machine every request arrives from loopback unless the
 proxy says who sent it (uvicorn reads ``X-Forwarded-For`` from 127.0.0.1): set editor keys
-there. The pages reuse :func:`editor_for` with the key they keep in a signed session
-cookie, and :func:`write_label` for a request's own header.
+there. The pages apply :func:`label_for` to the editor their session cookie names (signed in
+once with the key, :mod:`app.web.editing`); the API applies :func:`write_label` to a request's
+own header.
 """
 
 from __future__ import annotations

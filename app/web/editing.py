@@ -146,7 +146,7 @@ def _fingerprint(request: Request, key: str) -> str:
 
 
 def signed_in(request: Request) -> EditorKey | None:
-    """Return the editor whose key the session's fingerprint names, None if nobody (still) is."""
+    """Return the editor whose key has the session's fingerprint; None if none signed in (or key removed)."""
     kept = request.session.get(_EDITOR)
     if not isinstance(kept, str):
         return None

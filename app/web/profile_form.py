@@ -99,7 +99,7 @@ def _actuators(values: Mapping[str, str], errors: dict[str, str]) -> dict[str, A
     return actuators
 
 
-def _field_and_words(form: forms.Form, err: Mapping[str, Any]) -> tuple[str, str]:
+def _field_and_words(err: Mapping[str, Any]) -> tuple[str, str]:
     """Return the field and the page's words for one refusal of :class:`DeviceProfileIn`."""
     loc = tuple(str(p) for p in err["loc"])
     kind = str(err.get("type", ""))
@@ -159,7 +159,7 @@ def profile_of(form: forms.Form) -> DeviceProfileIn | None:
         profile = DeviceProfileIn.model_validate(body)
     except ValidationError as exc:
         for err in exc.errors(include_url=False, include_input=False):
-            name, message = _field_and_words(form, err)
+            name, message = _field_and_words(err)
             form.errors.setdefault(name, message)
         profile = None
     if profile is not None and device is not None:

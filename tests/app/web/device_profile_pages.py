@@ -7,6 +7,8 @@ request the page could not have made.
 
 from __future__ import annotations
 
+import base64
+import json
 import re
 from typing import Any, Final
 
@@ -15,6 +17,7 @@ from fastapi.testclient import TestClient
 from httpx2 import Response
 
 from app.contract.profiles import DeviceProfileIn
+from app.web.editing import SESSION_COOKIE
 
 #: A knee-hip exoskeleton as a technician types it: 2 x (1.5 + 2) kg on the legs, 3 kg on the trunk.
 TYPED: Final = {
@@ -156,6 +159,16 @@ def csrf_of(client: TestClient, page: str = "/devices") -> str:
     match = re.search(r'name="csrf_token" value="([^"]+)"', client.get(page).text)
     assert match is not None
     return match.group(1)
+
+
+def session_token(client: TestClient) -> str:
+    """Return the CSRF token the session cookie holds, for a page that offers no form to read it from.
+
+    The cookie is Starlette's: base64 JSON, a dot, the itsdangerous timestamp and signature.
+    """
+    client.get("/devices")
+    kept = json.loads(base64.b64decode(client.cookies[SESSION_COOKIE].split(".")[0]))
+    return str(kept["csrf"])
 
 
 def one(page: Tag, selector: str) -> Tag:

@@ -25,6 +25,7 @@ from tests.app.web.device_profile_pages import (
     created,
     csrf_of,
     one,
+    session_token,
     soup,
     submit,
     text,
@@ -139,9 +140,13 @@ def test_without_editor_keys_others_may_read_but_not_change(database_url: str, h
         assert remote.get(f"/devices/{profile_id}/history").status_code == 200
         bar = text(soup(remote.get("/devices")), "#editor-bar")
         assert "changed only on the server's own computer" in bar
+        listed = soup(remote.get("/devices"))
+        offered = [str(a["href"]) for a in listed.select("#device-list a")]
+        assert offered == [f"/devices/{profile_id}/fit", f"/devices/{profile_id}/history"]  # reading only
+        assert listed.select("#new-device, form#restore") == []
         for path in ("/devices/new", f"/devices/{profile_id}/edit", f"/devices/{profile_id}/retire"):
             _refused(remote.get(path), 403, "not_here")
-        token = csrf_of(remote)
+        token = session_token(remote)  # as if a form had been kept from before
         _refused(remote.post("/devices/new", data={**TYPED, "csrf_token": token}), 403, "not_here")
         sent = {"csrf_token": token, "version": "1"}
         _refused(remote.post(f"/devices/{profile_id}/retire", data=sent), 403, "not_here")
