@@ -129,8 +129,9 @@ async def retire(request: Request, profile_id: str) -> Response:
         if exc.problem.status != 412:
             raise
         current = await run_in_threadpool(profiles.read, store_of(request), profile_id)
-        page = context(request, profile=current, stale=version)
-        return render(request, "device_retire.html", page, {"version": "stale"})
+        response = render(request, "device_retire.html", context(request, profile=current, stale=version), {})
+        response.status_code = 409  # as an edit made on a version someone changed since
+        return response
     return done(request, "retired", answer.name, answer.version)
 
 

@@ -203,7 +203,7 @@ def test_a_retire_on_a_version_someone_changed_is_not_done(client: TestClient) -
     sent = fields_of(question)
     assert submit(client, f"/devices/{profile_id}/edit", "device-profile", {"notes": "x"}).status_code == 303
     r = client.post(f"/devices/{profile_id}/retire", data=sent, follow_redirects=False)
-    assert r.status_code == 422
+    assert r.status_code == 409
     assert "now version 2" in text(soup(r), "#stale")
     assert _stored(client, profile_id)["retired"] is False
 
