@@ -111,7 +111,7 @@ class RefusedError(Exception):
 
 def safe_back(path: str | None) -> str:
     """Return ``path`` if it is a page of the devices' own (never another site), else :data:`HOME`."""
-    if path and path.startswith(HOME) and "//" not in path and "\\" not in path and "\n" not in path:
+    if path and path.startswith(HOME) and not any(bad in path for bad in ("//", "\\", "\n", "\r")):
         return path
     return HOME
 

@@ -96,10 +96,12 @@ def history_page(request: Request, profile_id: str) -> Response:
 
 
 @router.get("/devices/{profile_id}/versions/{number}", response_class=HTMLResponse)
-def version_page(request: Request, profile_id: str, number: int) -> Response:
-    """Return one version of a profile, whole."""
+def version_page(request: Request, profile_id: str, number: str) -> Response:
+    """Return one version of a profile, whole (a number that names none: the page saying so, 404)."""
+    if not (number.isdigit() and 1 <= int(number) < 2**31):
+        raise RefusedError(404, "not_found", f"/devices/{profile_id}/history")
     with found(f"/devices/{profile_id}/history"):
-        answer = profiles.version(store_of(request), profile_id, number)
+        answer = profiles.version(store_of(request), profile_id, int(number))
     page = context(request, record=answer, rows=profile_view.rows(profile_view.as_profile(answer)))
     return render(request, "device_version.html", page, {})
 

@@ -222,11 +222,12 @@ def test_an_unknown_device_is_a_page_saying_so(client: TestClient, path: str) ->
     assert one(soup(r), "#refused")["data-reason"] == "not_found"
 
 
-def test_a_version_that_does_not_exist_is_a_page_saying_so(client: TestClient) -> None:
+@pytest.mark.parametrize("number", ["7", "0", "two", "99999999999999999999"])
+def test_a_version_that_does_not_exist_is_a_page_saying_so(client: TestClient, number: str) -> None:
     profile_id = created(client)
-    r = client.get(f"/devices/{profile_id}/versions/7")
+    r = client.get(f"/devices/{profile_id}/versions/{number}")
     assert r.status_code == 404
-    assert soup(r).select_one("#refused") is not None
+    assert one(soup(r), "#refused")["data-reason"] == "not_found"
 
 
 def _made_by_api(client: TestClient, parts: list[dict[str, object]]) -> str:
