@@ -267,3 +267,13 @@ def test_parts_that_cannot_be_combined_exactly_are_not_opened_for_editing(client
     page = soup(r)
     assert page.select_one("form#device-profile") is None  # saving would change the device
     assert "several parts on the thigh" in text(page, "#not-editable")
+
+
+def test_an_edit_sent_after_the_device_was_retired_says_so(client: TestClient) -> None:
+    profile_id = created(client)
+    opened = one(soup(client.get(f"/devices/{profile_id}/edit")), "form#device-profile")
+    assert submit(client, f"/devices/{profile_id}/retire", "retire").status_code == 303
+    r = client.post(f"/devices/{profile_id}/edit", data={**fields_of(opened), "notes": "late"})
+    assert r.status_code == 409
+    assert one(soup(r), "#refused")["data-reason"] == "retired"
+    assert _stored(client, profile_id)["notes"] == TYPED["notes"]
