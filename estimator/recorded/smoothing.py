@@ -7,7 +7,7 @@
    :data:`DEFAULT_CUTOFF_HZ`; a cut-off <= 0 turns filtering off. ``filtfilt`` extends each
    end by a short odd reflection (15 samples) and settles the filter on it, where OpenSim's
    tool reflects half the file: the two differ only near a file cut in motion, which
-   :func:`estimator.recorded.analysis.cut_in_motion` finds;
+   :func:`estimator.recorded.edges.cut_in_motion` finds;
 3. fit an interpolating quintic spline to the filtered angles
    (``scipy.interpolate.make_interp_spline``, k = 5) and differentiate it analytically for
    velocities and accelerations.
