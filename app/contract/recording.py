@@ -44,7 +44,14 @@ class BandJointOut(_Out):
 if TYPE_CHECKING:
     TopDownOut = _Out
     UncertaintyOut = _Out
+    RisePeaksOut = _Out
 else:
+    RisePeaksOut = per_joint(
+        "RisePeaksOut",
+        "One rise's peak of each joint.",
+        float,
+        "Largest |{joint} moment| over the phases it is loaded in, both legs [N*m].",
+    )
     TopDownOut = per_joint(
         "TopDownOut",
         "The kinematics-only (top-down) peaks of the three joints.",
@@ -62,11 +69,32 @@ else:
     )
 
 
+class RiseOut(_Out):
+    """One rise found in the part analysed, analysed with its own seat-off and phases."""
+
+    start_time_s: float = Field(
+        description="Where the rise starts: the stillest instant of the sitting before it, or the start "
+        "of the part analysed, on the file's own time [s]."
+    )
+    seat_off_time_s: float | None = Field(
+        description="The rise's seat-off on the file's own time; null for a rise without a chair [s]."
+    )
+    standing_time_s: float = Field(
+        description="When the rise reaches standing (knee extension ends), on the file's own time [s]."
+    )
+    end_time_s: float = Field(
+        description="Where the rise ends: the stillest instant of the standing after it, or the end of "
+        "the part analysed, on the file's own time [s]."
+    )
+    peak_moment_nm: RisePeaksOut = Field(description="The rise's peak of each joint, both legs [N*m].")
+
+
 class RecordingOut(_Out):
     """How a recorded motion was processed."""
 
     seat_off_time_s: float | None = Field(
-        description="Seat-off on the file's own time axis; null for a rise without a chair [s]."
+        description="Seat-off on the file's own time axis (of several rises, the one shown: the largest "
+        "knee moment's); null for a rise without a chair [s]."
     )
     seat_off_detected: bool = Field(description="True when detected (onset of knee extension).")
     chair: bool = Field(description="False for a rise without a chair: all of it is phase 2.")
@@ -75,6 +103,11 @@ class RecordingOut(_Out):
     end_time_s: float = Field(description="End of the part analysed, on the file's own time [s].")
     duration_s: float = Field(
         description="The part analysed: the recorded sit-to-stand, or the rise without a chair [s]."
+    )
+    rises: list[RiseOut] = Field(
+        default_factory=list,
+        description="Each rise found in the part analysed, earliest first; the sit-downs between are "
+        "none. One item for a file of one rise. joints take each joint's largest peak of any rise.",
     )
     force_plates: bool = Field(
         default=False,

@@ -256,18 +256,34 @@ def _band(band: PeakBand | None) -> Document | None:
     return out
 
 
+def _rises(result: RecordedEstimate) -> list[Document]:
+    """Return each rise found: its part of the file, seat-off, standing and peaks, earliest first."""
+    return [
+        {
+            "start_time_s": rise.motion.start_s,
+            "seat_off_time_s": rise.seat_off_s if rise.chair else None,
+            "standing_time_s": rise.standing_s,
+            "end_time_s": rise.motion.end_s,
+            "peak_moment_nm": dict(zip(JOINTS, rise.summary.peak_nm[0].tolist(), strict=True)),
+        }
+        for rise in result.rises
+    ]
+
+
 def _recording(result: RecordedEstimate) -> Document:
     rise = result.recorded
     plates = rise.plates
+    start, end = result.part_s
     return {
         "uncertainty": _band(rise.band),
         "seat_off_time_s": rise.seat_off_s if rise.chair else None,
         "seat_off_detected": rise.seat_off_detected,
         "chair": rise.chair,
         "cutoff_hz": rise.motion.cutoff_hz,
-        "start_time_s": rise.motion.start_s,
-        "end_time_s": rise.motion.end_s,
-        "duration_s": rise.motion.end_s - rise.motion.start_s,
+        "start_time_s": start,
+        "end_time_s": end,
+        "duration_s": end - start,
+        "rises": _rises(result),
         "force_plates": plates is not None,
         "top_down": None
         if plates is None

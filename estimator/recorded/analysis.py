@@ -4,17 +4,21 @@ The recording (:mod:`estimator.recorded.recording`) is processed as OpenSim's In
 does (``lowpass_cutoff_frequency_for_coordinates``; a negative cut-off turns filtering off):
 
 1.-3. resample, low-pass and spline the angles (:mod:`estimator.recorded.smoothing`);
-4. split at seat-off (given, or detected as the onset of knee extension: the last instant
+4. find the rises in the part analysed, the sit-downs between them left out
+   (:mod:`estimator.recorded.rises`);
+5. split each at seat-off (given, or detected as the onset of knee extension: the last instant
    before the fastest knee extension at which extension ran slower than
-   :data:`SEAT_OFF_FRACTION` of that peak) and run the same inverse dynamics, peaks, balance
-   check, ratings and closed-form comparison as for the modelled motion.
+   :data:`estimator.recorded.rises.SEAT_OFF_FRACTION` of that peak) and run the same inverse
+   dynamics, peaks, balance check, ratings and closed-form comparison as for the modelled
+   motion; of several rises, each joint takes its largest peak of any
+   (:mod:`estimator.recorded.several`).
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
-from typing import Final
 
 import numpy as np
 from scipy.integrate import simpson
@@ -28,9 +32,8 @@ from estimator.estimate.cohort import CohortSummary
 from estimator.estimate.compute import ClosedForm, Estimate, law_for
 from estimator.estimate.inputs import EstimateInput, proportions, resolve_worn
 from estimator.estimate.rating import rate
-from estimator.estimate.sensitivity import fixed_motion_sensitivity
 from estimator.joints import JOINTS, LOADED
-from estimator.mechanics.balance import Balance, check, foot_centre_of_pressure
+from estimator.mechanics.balance import Balance, foot_centre_of_pressure
 from estimator.mechanics.dynamics import FloatArray, floor_force, joint_moments
 from estimator.mechanics.forces import FloorWrench, check_against, plated_moments
 from estimator.mechanics.peaks import grid_peaks
@@ -40,6 +43,21 @@ from estimator.motion.trajectory import Samples
 from estimator.motion.unit_rise import GRID_POINTS, PROFILE_STRIDE
 from estimator.recorded.edges import cut_caution, cut_in_motion
 from estimator.recorded.recording import Recording
+from estimator.recorded.rises import (
+    SEAT_OFF_MARGIN_S,
+    RiseSpan,
+    detect_seat_off,
+    find_rises,
+    standing_time,
+)
+from estimator.recorded.several import (
+    balance_over,
+    given_rise,
+    joints_over,
+    seat_off_words,
+    sensitivity_over,
+    shown,
+)
 from estimator.recorded.smoothing import (
     DEFAULT_CUTOFF_HZ,
     SmoothMotion,
@@ -47,17 +65,6 @@ from estimator.recorded.smoothing import (
     smooth_wrench,
 )
 from estimator.recorded.uncertainty import PeakBand, peak_band
-
-SEAT_OFF_FRACTION: Final = 0.05
-
-
-def detect_seat_off(motion: SmoothMotion) -> float:
-    """Return the onset of knee extension: seat-off by the three-link model's phases. [s]"""
-    t = np.linspace(motion.start_s, motion.end_s, 4001)
-    extension = -motion.at(t).qd[:, 1]
-    peak = int(np.argmax(extension))
-    slow = np.flatnonzero(extension[: peak + 1] < SEAT_OFF_FRACTION * extension[peak])
-    return float(t[slow[-1]]) if slow.size else float(t[0])
 
 
 @dataclass(frozen=True)
@@ -87,6 +94,9 @@ class RecordedRise:
     chair: bool = True
     plates: PlateFigures | None = None
     band: PeakBand | None = None
+    #: When the rise reaches standing (:func:`estimator.recorded.rises.standing_time`), on the
+    #: file's own time. [s]
+    standing_s: float = math.nan
 
 
 Bounds = tuple[tuple[float, float], tuple[float, float]]
@@ -195,7 +205,10 @@ def analyse(
         second.moment[:, 0], second.floor, scenario_body.body.foot, scenario_body.gravity
     )
     summary = _summarise((first, second), bounds, cop)
-    return RecordedRise((first, second), summary, seat_off_s, detected, motion, cop, chair, plates)
+    standing = standing_time(motion, seat_off_s)
+    return RecordedRise(
+        (first, second), summary, seat_off_s, detected, motion, cop, chair, plates, standing_s=standing
+    )
 
 
 def postures(motion: SmoothMotion, seat_off_s: float) -> tuple[Posture, Posture, Posture]:
@@ -208,8 +221,13 @@ def postures(motion: SmoothMotion, seat_off_s: float) -> tuple[Posture, Posture,
 class RecordedEstimate(Estimate):
     """An estimate over a recorded motion instead of the modelled one."""
 
-    #: The processed recording: its phases, seat-off and spline.
+    #: The rise shown (its phases, seat-off and spline): of several, the largest knee moment's
+    #: (:func:`estimator.recorded.several.shown`).
     recorded: RecordedRise
+    #: Every rise found in the part analysed, earliest first; the one of :attr:`recorded` among them.
+    rises: tuple[RecordedRise, ...] = ()
+    #: The part analysed, on the file's own time. [s]
+    part_s: tuple[float, float] = (math.nan, math.nan)
 
     @property
     def phases(self) -> tuple[Phase, Phase]:
@@ -222,17 +240,17 @@ class RecordedEstimate(Estimate):
         return self.recorded.cop_m[::PROFILE_STRIDE]
 
 
-#: The least trunk lean and the least rise a seat-off leaves inside the part analysed. [s]
-SEAT_OFF_MARGIN_S: Final = 0.05
-
-
-def _seat_off(motion: SmoothMotion, seat_off_time_s: float | None, chair: bool) -> tuple[float, bool]:
+def _seat_off(
+    motion: SmoothMotion, seat_off_time_s: float | None, chair: bool, part: str = "the part analysed"
+) -> tuple[float, bool]:
     """Return seat-off on the file's time [s] and whether it was detected rather than given.
+
+    ``motion`` runs over one rise, called ``part`` in a refusal.
 
     Raises
     ------
     InputError
-        For a seat-off that leaves no trunk lean or no rise inside the part analysed.
+        For a seat-off that leaves no trunk lean or no rise inside the rise.
     """
     detected = seat_off_time_s is None and chair
     if not chair:
@@ -246,7 +264,7 @@ def _seat_off(motion: SmoothMotion, seat_off_time_s: float | None, chair: bool) 
         field = "file" if detected else "seat_off_time_s"
         raise InputError(
             field,
-            f"seat-off at {seat_off:.2f} s leaves no trunk lean or no rise inside the part analysed "
+            f"seat-off at {seat_off:.2f} s leaves no trunk lean or no rise inside {part} "
             f"({motion.start_s:.2f}-{motion.end_s:.2f} s, the file's own time)"
             + ("; give seat_off_time_s, or say the rise has no chair" if detected else ""),
         )
@@ -300,11 +318,15 @@ def _warnings(
     request: EstimateInput,
     scenario: Scenario,
     balance: Balance,
-    rise: RecordedRise,
+    rises: Sequence[RecordedRise],
     recording: Recording,
     wrench: BSpline | None,
 ) -> list[str]:
-    """Return the cautions of a recorded estimate: how it was processed first, then the model's."""
+    """Return the cautions of a recorded estimate: how it was processed first, then the model's.
+
+    ``scenario`` is the rise shown's (:func:`estimator.recorded.several.shown`).
+    """
+    rise = rises[0]
     motion = rise.motion
     warnings = cautions.collect(
         replace(
@@ -316,7 +338,8 @@ def _warnings(
         None,  # the law describes the modelled rise, not a measured one: no caution about it
         balance,
     )
-    for end, moved in reversed(cut_in_motion(rise.phases, motion, scenario, recording, wrench).items()):
+    phases = [phase for each in rises for phase in each.phases]
+    for end, moved in reversed(cut_in_motion(phases, motion, scenario, recording, wrench).items()):
         warnings.insert(0, cut_caution(end, moved, motion))
     cut = "no filter" if motion.cutoff_hz is None else f"a {motion.cutoff_hz:g} Hz zero-lag low-pass filter"
     how = "detected at the onset of knee extension" if rise.seat_off_detected else "as given"
@@ -326,7 +349,9 @@ def _warnings(
             "No force plates: the ankle's moment carries the whole body's momentum through "
             "differentiated angles and is unreliable; upload the plates (forces) for a lab-grade ankle.",
         )
-    if rise.chair:
+    if len(rises) > 1:
+        warnings.insert(0, seat_off_words(rises, cut))
+    elif rise.chair:
         warnings.insert(
             0, f"Recorded motion ({cut}); seat-off at {rise.seat_off_s:.2f} s (the file's time), {how}."
         )
@@ -375,22 +400,26 @@ def estimate_recorded(
     body, worn = resolve_worn(request)
     unit = proportions(request, body)
     motion = smooth(recording, cutoff_hz).within(start_time_s, end_time_s)
-    seat_off, detected = _seat_off(motion, seat_off_time_s, chair)
-    scenario = _scenario(request, body, unit, motion, seat_off, worn)
-    wrench = None if forces is None else _plated(forces, motion, body, scenario.gravity)
-    rise = analyse(scenario, motion, seat_off, detected, chair, wrench)
-    rise = replace(
-        rise, band=peak_band(scenario, recording, phase_bounds(motion, seat_off), cutoff_hz, wrench)
-    )
-    times = (scenario.phase1_duration_s, scenario.phase2_duration_s)
-    joints = {name: rise.summary.joint(times, 0, j) for j, name in enumerate(JOINTS)}
-    summary = rise.summary
-    balance = check(
-        body.foot,
-        float(summary.cop_min_m[0]),
-        float(summary.cop_max_m[0]),
-        bool(summary.floor_pulls[0]),
-    )
+    spans = find_rises(motion) if chair else (RiseSpan(motion.start_s, motion.end_s),)
+    given = given_rise(spans, seat_off_time_s)
+    rises: list[RecordedRise] = []
+    scenarios: list[Scenario] = []
+    wrench: BSpline | None = None
+    for k, span in enumerate(spans):
+        part = replace(motion, start_s=span.start_s, end_s=span.end_s)
+        noun = "the part analysed" if len(spans) == 1 else f"rise {k + 1}"
+        seat_off, detected = _seat_off(part, seat_off_time_s if k == given else None, chair, noun)
+        scenarios.append(_scenario(request, body, unit, part, seat_off, worn))
+        if k == 0 and forces is not None:
+            wrench = _plated(forces, motion, body, scenarios[0].gravity)
+        rises.append(analyse(scenarios[k], part, seat_off, detected, chair, wrench))
+    bounds = [phase_bounds(rise.motion, rise.seat_off_s) for rise in rises]
+    band = peak_band(scenarios[0], recording, bounds, cutoff_hz, wrench)
+    k = shown(rises)
+    rises[k] = replace(rises[k], band=band)
+    rise, scenario = rises[k], scenarios[k]
+    joints = joints_over(rises, scenarios, motion.start_s)
+    balance = balance_over(rises, body)
     return RecordedEstimate(
         request=request,
         scenario=scenario,
@@ -398,9 +427,9 @@ def estimate_recorded(
         ratings={j: rate(joints[j], request.rating) for j in JOINTS},
         closed_form=_unvalued_law(request),
         balance=balance,
-        sensitivity=fixed_motion_sensitivity(
-            unit, request.body_mass_kg, request.height_m, rise.phases, summary, worn
-        ),
-        warnings=_warnings(request, scenario, balance, rise, recording, wrench),
+        sensitivity=sensitivity_over(rises, unit, request.body_mass_kg, request.height_m, worn),
+        warnings=_warnings(request, scenario, balance, rises, recording, wrench),
         recorded=rise,
+        rises=tuple(rises),
+        part_s=(motion.start_s, motion.end_s),
     )

@@ -10,8 +10,9 @@
    at the recorded instants (a parametric bootstrap: the filtered motion stands for the true
    one, so each draw is as noisy as the file, not sqrt(2) times as noisy), each
    processed as the recording was: the same resampling, filter and spline (all draws in one
-   array), the same phases on a coarser grid (:data:`BAND_GRID_POINTS`; seat-off held where
-   the estimate put it), the same measured floor wrench for bottom-up moments, the same peaks.
+   array), the same phases of every rise on a coarser grid (:data:`BAND_GRID_POINTS`; seat-offs
+   held where the estimate put them), the same measured floor wrench for bottom-up moments,
+   the same peaks (of several rises, the largest of any).
 3. The band: the 2.5 and 97.5 percentiles of each joint's peak over the draws.
 
 Peaks of noisy signals are biased upwards: the largest |x + e| tends to exceed the largest
@@ -23,6 +24,7 @@ the same band.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Final
 
@@ -80,7 +82,7 @@ def low_passed_angles(recording: Recording, cutoff_hz: float) -> FloatArray:
 def peak_band(
     scenario: Scenario,
     recording: Recording,
-    bounds: tuple[tuple[float, float], tuple[float, float]],
+    rises: Sequence[tuple[tuple[float, float], tuple[float, float]]],
     cutoff_hz: float,
     wrench: BSpline | None = None,
     draws: int = DRAWS,
@@ -88,8 +90,9 @@ def peak_band(
 ) -> PeakBand:
     """Return the band of each joint's peak over ``draws`` noisy copies of ``recording``.
 
-    ``bounds`` are the estimate's phases on the file's time [s] (phase 1 of no length for a
-    rise without a chair); ``wrench`` the measured floor wrench's spline
+    ``rises`` are the phases of each rise on the file's time [s] (phase 1 of no length for a
+    rise without a chair); a draw's peak is its largest over them all, as the estimate's is
+    (:mod:`estimator.recorded.several`); ``wrench`` the measured floor wrench's spline
     (:func:`estimator.recorded.smoothing.smooth_wrench`), if plates were given.
     """
     fitted = low_passed_angles(recording, cutoff_hz)
@@ -103,7 +106,7 @@ def peak_band(
     chain, g = scenario.chain, scenario.gravity
     s = np.linspace(0.0, 1.0, BAND_GRID_POINTS)
     peaks = np.zeros((draws, 3))
-    for number, (a, b) in enumerate(bounds, start=1):
+    for number, (a, b) in (phase for bounds in rises for phase in enumerate(bounds, start=1)):
         if b == a:  # no phase 1: nothing was held on a seat
             continue
         t = a + s * (b - a)
