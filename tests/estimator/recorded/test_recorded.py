@@ -19,8 +19,9 @@ from estimator.joints import JOINTS
 from estimator.mechanics.dynamics import Chain, floor_force, joint_moments
 from estimator.motion.scenario import Phase
 from estimator.motion.trajectory import Samples
-from estimator.recorded.analysis import detect_seat_off, estimate_recorded
+from estimator.recorded.analysis import estimate_recorded
 from estimator.recorded.recording import Recording, read_csv, read_mot
+from estimator.recorded.rises import detect_seat_off
 from estimator.recorded.smoothing import smooth
 from tests.reference import body_links, posture_points
 
