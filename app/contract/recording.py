@@ -73,8 +73,8 @@ class RiseOut(_Out):
     """One rise found in the part analysed, analysed with its own seat-off and phases."""
 
     start_time_s: float = Field(
-        description="Where the rise starts: the stillest instant of the sitting before it, or the start "
-        "of the part analysed, on the file's own time [s]."
+        description="Where the rise starts: where the sit-down before it ends (its knee stops flexing), "
+        "or the start of the part analysed, on the file's own time [s]."
     )
     seat_off_time_s: float | None = Field(
         description="The rise's seat-off on the file's own time; null for a rise without a chair [s]."
@@ -83,8 +83,8 @@ class RiseOut(_Out):
         description="When the rise reaches standing (knee extension ends), on the file's own time [s]."
     )
     end_time_s: float = Field(
-        description="Where the rise ends: the stillest instant of the standing after it, or the end of "
-        "the part analysed, on the file's own time [s]."
+        description="Where the rise ends: where the sit-down after it starts (its knee starts flexing), "
+        "or the end of the part analysed, on the file's own time [s]."
     )
     peak_moment_nm: RisePeaksOut = Field(description="The rise's peak of each joint, both legs [N*m].")
 
@@ -106,8 +106,8 @@ class RecordingOut(_Out):
     )
     rises: list[RiseOut] = Field(
         default_factory=list,
-        description="Each rise found in the part analysed, earliest first; the sit-downs between are "
-        "none. One item for a file of one rise. joints take each joint's largest peak of any rise.",
+        description="Each rise found in the part analysed, earliest first, the sit-downs between them "
+        "left out; one item for a file of one rise. joints give each joint's largest peak of any rise.",
     )
     force_plates: bool = Field(
         default=False,

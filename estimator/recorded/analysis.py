@@ -371,6 +371,36 @@ def _unvalued_law(request: EstimateInput) -> ClosedForm:
     )
 
 
+def _each_rise(
+    request: EstimateInput,
+    bodies: tuple[Body, Body, WornBody | None],
+    motion: SmoothMotion,
+    spans: Sequence[RiseSpan],
+    seat_off_time_s: float | None,
+    chair: bool,
+    forces: FloorWrench | None,
+) -> tuple[list[RecordedRise], list[Scenario], BSpline | None]:
+    """Return each rise of ``spans`` analysed, its scenario, and the measured wrench's spline.
+
+    ``bodies`` are the body, its proportions and what it wears; a given seat-off is the
+    rise's it lies in (:func:`estimator.recorded.several.given_rise`), the others detected.
+    """
+    body, unit, worn = bodies
+    given = given_rise(spans, seat_off_time_s)
+    rises: list[RecordedRise] = []
+    scenarios: list[Scenario] = []
+    wrench: BSpline | None = None
+    for k, span in enumerate(spans):
+        part = replace(motion, start_s=span.start_s, end_s=span.end_s)
+        noun = "the part analysed" if len(spans) == 1 else f"rise {k + 1}"
+        seat_off, detected = _seat_off(part, seat_off_time_s if k == given else None, chair, noun)
+        scenarios.append(_scenario(request, body, unit, part, seat_off, worn))
+        if k == 0 and forces is not None:
+            wrench = _plated(forces, motion, body, scenarios[0].gravity)
+        rises.append(analyse(scenarios[k], part, seat_off, detected, chair, wrench))
+    return rises, scenarios, wrench
+
+
 def estimate_recorded(
     request: EstimateInput,
     recording: Recording,
@@ -387,7 +417,9 @@ def estimate_recorded(
     ``start_time_s`` to ``end_time_s`` on the file's own time (None: the file's first or last
     instant), filtered over the whole file (:meth:`SmoothMotion.within`). Without a
     ``chair`` (a squat, or a recording that starts standing) there is no seat-off and no
-    phase 1: the whole recording is phase 2, every joint loaded. The closed-form law is
+    phase 1: the whole recording is phase 2, every joint loaded. With a chair each rise in
+    the part is found (:func:`estimator.recorded.rises.find_rises`) and analysed, and each
+    joint reports its largest peak of any (:mod:`estimator.recorded.several`). The closed-form law is
     computed for the page's record but reported nowhere: it describes a modelled rise, and
     a recorded one can lie any distance from it.
 
@@ -395,24 +427,16 @@ def estimate_recorded(
     ------
     InputError
         For an impossible patient, a cut-off the recording's rate cannot carry, a part to
-        analyse outside the recording, or a seat-off outside the part analysed.
+        analyse outside the recording, or a seat-off outside the part analysed or in none of
+        its rises.
     """
     body, worn = resolve_worn(request)
     unit = proportions(request, body)
     motion = smooth(recording, cutoff_hz).within(start_time_s, end_time_s)
     spans = find_rises(motion) if chair else (RiseSpan(motion.start_s, motion.end_s),)
-    given = given_rise(spans, seat_off_time_s)
-    rises: list[RecordedRise] = []
-    scenarios: list[Scenario] = []
-    wrench: BSpline | None = None
-    for k, span in enumerate(spans):
-        part = replace(motion, start_s=span.start_s, end_s=span.end_s)
-        noun = "the part analysed" if len(spans) == 1 else f"rise {k + 1}"
-        seat_off, detected = _seat_off(part, seat_off_time_s if k == given else None, chair, noun)
-        scenarios.append(_scenario(request, body, unit, part, seat_off, worn))
-        if k == 0 and forces is not None:
-            wrench = _plated(forces, motion, body, scenarios[0].gravity)
-        rises.append(analyse(scenarios[k], part, seat_off, detected, chair, wrench))
+    rises, scenarios, wrench = _each_rise(
+        request, (body, unit, worn), motion, spans, seat_off_time_s, chair, forces
+    )
     bounds = [phase_bounds(rise.motion, rise.seat_off_s) for rise in rises]
     band = peak_band(scenarios[0], recording, bounds, cutoff_hz, wrench)
     k = shown(rises)
