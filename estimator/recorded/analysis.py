@@ -4,17 +4,21 @@ The recording (:mod:`estimator.recorded.recording`) is processed as OpenSim's In
 does (``lowpass_cutoff_frequency_for_coordinates``; a negative cut-off turns filtering off):
 
 1.-3. resample, low-pass and spline the angles (:mod:`estimator.recorded.smoothing`);
-4. split at seat-off (given, or detected as the onset of knee extension: the last instant
+4. find the rises in the part analysed, the sit-downs between them left out
+   (:mod:`estimator.recorded.rises`);
+5. split each at seat-off (given, or detected as the onset of knee extension: the last instant
    before the fastest knee extension at which extension ran slower than
-   :data:`SEAT_OFF_FRACTION` of that peak) and run the same inverse dynamics, peaks, balance
-   check, ratings and closed-form comparison as for the modelled motion.
+   :data:`estimator.recorded.rises.SEAT_OFF_FRACTION` of that peak) and run the same inverse
+   dynamics, peaks, balance check, ratings and closed-form comparison as for the modelled
+   motion; of several rises, each joint takes its largest peak of any
+   (:mod:`estimator.recorded.several`).
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
-from typing import Final
 
 import numpy as np
 from scipy.integrate import simpson
@@ -28,9 +32,8 @@ from estimator.estimate.cohort import CohortSummary
 from estimator.estimate.compute import ClosedForm, Estimate, law_for
 from estimator.estimate.inputs import EstimateInput, proportions, resolve_worn
 from estimator.estimate.rating import rate
-from estimator.estimate.sensitivity import fixed_motion_sensitivity
 from estimator.joints import JOINTS, LOADED
-from estimator.mechanics.balance import Balance, check, foot_centre_of_pressure
+from estimator.mechanics.balance import Balance, foot_centre_of_pressure
 from estimator.mechanics.dynamics import FloatArray, floor_force, joint_moments
 from estimator.mechanics.forces import FloorWrench, check_against, plated_moments
 from estimator.mechanics.peaks import grid_peaks
@@ -38,26 +41,30 @@ from estimator.motion.posture import Posture
 from estimator.motion.scenario import Phase, Scenario
 from estimator.motion.trajectory import Samples
 from estimator.motion.unit_rise import GRID_POINTS, PROFILE_STRIDE
+from estimator.recorded.edges import cut_caution, cut_in_motion
 from estimator.recorded.recording import Recording
+from estimator.recorded.rises import (
+    SEAT_OFF_MARGIN_S,
+    RiseSpan,
+    detect_seat_off,
+    find_rises,
+    standing_time,
+)
+from estimator.recorded.several import (
+    balance_over,
+    given_rise,
+    joints_over,
+    seat_off_words,
+    sensitivity_over,
+    shown,
+)
 from estimator.recorded.smoothing import (
     DEFAULT_CUTOFF_HZ,
     SmoothMotion,
     smooth,
     smooth_wrench,
-    still_beyond_the_ends,
 )
 from estimator.recorded.uncertainty import PeakBand, peak_band
-
-SEAT_OFF_FRACTION: Final = 0.05
-
-
-def detect_seat_off(motion: SmoothMotion) -> float:
-    """Return the onset of knee extension: seat-off by the three-link model's phases. [s]"""
-    t = np.linspace(motion.start_s, motion.end_s, 4001)
-    extension = -motion.at(t).qd[:, 1]
-    peak = int(np.argmax(extension))
-    slow = np.flatnonzero(extension[: peak + 1] < SEAT_OFF_FRACTION * extension[peak])
-    return float(t[slow[-1]]) if slow.size else float(t[0])
 
 
 @dataclass(frozen=True)
@@ -87,6 +94,9 @@ class RecordedRise:
     chair: bool = True
     plates: PlateFigures | None = None
     band: PeakBand | None = None
+    #: When the rise reaches standing (:func:`estimator.recorded.rises.standing_time`), on the
+    #: file's own time. [s]
+    standing_s: float = math.nan
 
 
 Bounds = tuple[tuple[float, float], tuple[float, float]]
@@ -195,71 +205,9 @@ def analyse(
         second.moment[:, 0], second.floor, scenario_body.body.foot, scenario_body.gravity
     )
     summary = _summarise((first, second), bounds, cop)
-    return RecordedRise((first, second), summary, seat_off_s, detected, motion, cop, chair, plates)
-
-
-#: A knee or hip peak that moves by more than this fraction when the filter assumes the
-#: patient stood still beyond the file's ends, instead of going on at the same pace, is the
-#: filter's guess: the file was cut in motion. Measured (odd against even padding): synthetic
-#: rises from rest to rest move them by at most 0.08 % (10 seeds of 0.1 and 0.3 deg noise),
-#: the lab squat analysed within the whole file by under 0.1 %; a rise cut in its middle by
-#: 18-167 %, a squat cut at its bottom by 12-16 %.
-EDGE_SENSITIVITY: Final = 0.05
-#: The joints checked. Not the ankle: without plates its peak is unreliable and moves with the
-#: angles' noise alone (by up to 45 % at 0.1 deg on the balanced rise), with plates it does
-#: not depend on the angles at all.
-CUT_CHECKED: Final = ("knee", "hip")
-
-
-def cut_in_motion(
-    rise: RecordedRise, scenario: Scenario, recording: Recording, wrench: BSpline | None = None
-) -> dict[str, dict[str, float]]:
-    """Return the ends of the file cut in motion ("start", "end"): the joints whose peak they move.
-
-    Each checked joint's (:data:`CUT_CHECKED`) peak over its loaded phases is recomputed with
-    the angles filtered as if the patient had stood still beyond the file's ends
-    (:func:`still_beyond_the_ends`); a relative change above :data:`EDGE_SENSITIVITY` is put
-    down to the end nearer the instant where the moment changed most. Empty for an unfiltered
-    motion.
-    """
-    still = still_beyond_the_ends(recording, rise.motion)
-    if still is None:
-        return {}
-    chain, g = scenario.chain, scenario.gravity
-    middle = sum(rise.motion.recorded_s) / 2.0
-    reported, other, change = np.zeros(3), np.zeros(3), np.zeros(3)
-    changed_at = np.zeros(3)
-    for phase in rise.phases:
-        if phase.time_s[-1] == phase.time_s[0]:
-            continue
-        m = still.at(phase.time_s)
-        moment = joint_moments(chain, m.q, m.qd, m.qdd, g)
-        if phase.number == 2 and wrench is not None:
-            moment, _, _ = plated_moments(chain, m.q, m.qd, m.qdd, g, moment, wrench(phase.time_s))
-        loaded = np.array(LOADED[phase.number])
-        reported = np.maximum(reported, np.where(loaded, np.max(np.abs(phase.moment), axis=0), 0.0))
-        other = np.maximum(other, np.where(loaded, np.max(np.abs(moment), axis=0), 0.0))
-        difference = np.where(loaded, np.abs(moment - phase.moment), 0.0)
-        larger = np.max(difference, axis=0) > change
-        change = np.where(larger, np.max(difference, axis=0), change)
-        changed_at = np.where(larger, phase.time_s[np.argmax(difference, axis=0)], changed_at)
-    found: dict[str, dict[str, float]] = {}
-    for j, name in enumerate(JOINTS):
-        relative = abs(other[j] / reported[j] - 1.0) if reported[j] > 0 else 0.0
-        if name in CUT_CHECKED and relative > EDGE_SENSITIVITY:
-            found.setdefault("start" if changed_at[j] < middle else "end", {})[name] = float(relative)
-    return found
-
-
-def _cut_caution(end: str, joints: dict[str, float], motion: SmoothMotion) -> str:
-    """Return the caution for an end of the file cut in motion."""
-    first, last = motion.recorded_s
-    at, side, field = (first, "before", "start_time_s") if end == "start" else (last, "after", "end_time_s")
-    by = ", ".join(f"{name} {100 * change:.0f} %" for name, change in joints.items())
-    return (
-        f"The file {end}s in motion (at {at:.2f} s): had the patient stood still {side} it, the "
-        f"peaks would differ by {by}; a filter can only guess what a file does not hold. Record "
-        f"half a second more {side} the rise and give {field} for the part to analyse."
+    standing = standing_time(motion, seat_off_s)
+    return RecordedRise(
+        (first, second), summary, seat_off_s, detected, motion, cop, chair, plates, standing_s=standing
     )
 
 
@@ -273,8 +221,13 @@ def postures(motion: SmoothMotion, seat_off_s: float) -> tuple[Posture, Posture,
 class RecordedEstimate(Estimate):
     """An estimate over a recorded motion instead of the modelled one."""
 
-    #: The processed recording: its phases, seat-off and spline.
+    #: The rise shown (its phases, seat-off and spline): of several, the largest knee moment's
+    #: (:func:`estimator.recorded.several.shown`).
     recorded: RecordedRise
+    #: Every rise found in the part analysed, earliest first; the one of :attr:`recorded` among them.
+    rises: tuple[RecordedRise, ...] = ()
+    #: The part analysed, on the file's own time. [s]
+    part_s: tuple[float, float] = (math.nan, math.nan)
 
     @property
     def phases(self) -> tuple[Phase, Phase]:
@@ -287,17 +240,17 @@ class RecordedEstimate(Estimate):
         return self.recorded.cop_m[::PROFILE_STRIDE]
 
 
-#: The least trunk lean and the least rise a seat-off leaves inside the part analysed. [s]
-SEAT_OFF_MARGIN_S: Final = 0.05
-
-
-def _seat_off(motion: SmoothMotion, seat_off_time_s: float | None, chair: bool) -> tuple[float, bool]:
+def _seat_off(
+    motion: SmoothMotion, seat_off_time_s: float | None, chair: bool, part: str = "the part analysed"
+) -> tuple[float, bool]:
     """Return seat-off on the file's time [s] and whether it was detected rather than given.
+
+    ``motion`` runs over one rise, called ``part`` in a refusal.
 
     Raises
     ------
     InputError
-        For a seat-off that leaves no trunk lean or no rise inside the part analysed.
+        For a seat-off that leaves no trunk lean or no rise inside the rise.
     """
     detected = seat_off_time_s is None and chair
     if not chair:
@@ -311,7 +264,7 @@ def _seat_off(motion: SmoothMotion, seat_off_time_s: float | None, chair: bool) 
         field = "file" if detected else "seat_off_time_s"
         raise InputError(
             field,
-            f"seat-off at {seat_off:.2f} s leaves no trunk lean or no rise inside the part analysed "
+            f"seat-off at {seat_off:.2f} s leaves no trunk lean or no rise inside {part} "
             f"({motion.start_s:.2f}-{motion.end_s:.2f} s, the file's own time)"
             + ("; give seat_off_time_s, or say the rise has no chair" if detected else ""),
         )
@@ -365,11 +318,15 @@ def _warnings(
     request: EstimateInput,
     scenario: Scenario,
     balance: Balance,
-    rise: RecordedRise,
+    rises: Sequence[RecordedRise],
     recording: Recording,
     wrench: BSpline | None,
 ) -> list[str]:
-    """Return the cautions of a recorded estimate: how it was processed first, then the model's."""
+    """Return the cautions of a recorded estimate: how it was processed first, then the model's.
+
+    ``scenario`` is the rise shown's (:func:`estimator.recorded.several.shown`).
+    """
+    rise = rises[0]
     motion = rise.motion
     warnings = cautions.collect(
         replace(
@@ -381,8 +338,9 @@ def _warnings(
         None,  # the law describes the modelled rise, not a measured one: no caution about it
         balance,
     )
-    for end, moved in reversed(cut_in_motion(rise, scenario, recording, wrench).items()):
-        warnings.insert(0, _cut_caution(end, moved, motion))
+    phases = [phase for each in rises for phase in each.phases]
+    for end, moved in reversed(cut_in_motion(phases, motion, scenario, recording, wrench).items()):
+        warnings.insert(0, cut_caution(end, moved, motion))
     cut = "no filter" if motion.cutoff_hz is None else f"a {motion.cutoff_hz:g} Hz zero-lag low-pass filter"
     how = "detected at the onset of knee extension" if rise.seat_off_detected else "as given"
     if wrench is None:
@@ -391,7 +349,9 @@ def _warnings(
             "No force plates: the ankle's moment carries the whole body's momentum through "
             "differentiated angles and is unreliable; upload the plates (forces) for a lab-grade ankle.",
         )
-    if rise.chair:
+    if len(rises) > 1:
+        warnings.insert(0, seat_off_words(rises, cut))
+    elif rise.chair:
         warnings.insert(
             0, f"Recorded motion ({cut}); seat-off at {rise.seat_off_s:.2f} s (the file's time), {how}."
         )
@@ -411,6 +371,36 @@ def _unvalued_law(request: EstimateInput) -> ClosedForm:
     )
 
 
+def _each_rise(
+    request: EstimateInput,
+    bodies: tuple[Body, Body, WornBody | None],
+    motion: SmoothMotion,
+    spans: Sequence[RiseSpan],
+    seat_off_time_s: float | None,
+    chair: bool,
+    forces: FloorWrench | None,
+) -> tuple[list[RecordedRise], list[Scenario], BSpline | None]:
+    """Return each rise of ``spans`` analysed, its scenario, and the measured wrench's spline.
+
+    ``bodies`` are the body, its proportions and what it wears; a given seat-off is the
+    rise's it lies in (:func:`estimator.recorded.several.given_rise`), the others detected.
+    """
+    body, unit, worn = bodies
+    given = given_rise(spans, seat_off_time_s)
+    rises: list[RecordedRise] = []
+    scenarios: list[Scenario] = []
+    wrench: BSpline | None = None
+    for k, span in enumerate(spans):
+        part = replace(motion, start_s=span.start_s, end_s=span.end_s)
+        noun = "the part analysed" if len(spans) == 1 else f"rise {k + 1}"
+        seat_off, detected = _seat_off(part, seat_off_time_s if k == given else None, chair, noun)
+        scenarios.append(_scenario(request, body, unit, part, seat_off, worn))
+        if k == 0 and forces is not None:
+            wrench = _plated(forces, motion, body, scenarios[0].gravity)
+        rises.append(analyse(scenarios[k], part, seat_off, detected, chair, wrench))
+    return rises, scenarios, wrench
+
+
 def estimate_recorded(
     request: EstimateInput,
     recording: Recording,
@@ -427,7 +417,9 @@ def estimate_recorded(
     ``start_time_s`` to ``end_time_s`` on the file's own time (None: the file's first or last
     instant), filtered over the whole file (:meth:`SmoothMotion.within`). Without a
     ``chair`` (a squat, or a recording that starts standing) there is no seat-off and no
-    phase 1: the whole recording is phase 2, every joint loaded. The closed-form law is
+    phase 1: the whole recording is phase 2, every joint loaded. With a chair each rise in
+    the part is found (:func:`estimator.recorded.rises.find_rises`) and analysed, and each
+    joint reports its largest peak of any (:mod:`estimator.recorded.several`). The closed-form law is
     computed for the page's record but reported nowhere: it describes a modelled rise, and
     a recorded one can lie any distance from it.
 
@@ -435,27 +427,23 @@ def estimate_recorded(
     ------
     InputError
         For an impossible patient, a cut-off the recording's rate cannot carry, a part to
-        analyse outside the recording, or a seat-off outside the part analysed.
+        analyse outside the recording, or a seat-off outside the part analysed or in none of
+        its rises.
     """
     body, worn = resolve_worn(request)
     unit = proportions(request, body)
     motion = smooth(recording, cutoff_hz).within(start_time_s, end_time_s)
-    seat_off, detected = _seat_off(motion, seat_off_time_s, chair)
-    scenario = _scenario(request, body, unit, motion, seat_off, worn)
-    wrench = None if forces is None else _plated(forces, motion, body, scenario.gravity)
-    rise = analyse(scenario, motion, seat_off, detected, chair, wrench)
-    rise = replace(
-        rise, band=peak_band(scenario, recording, phase_bounds(motion, seat_off), cutoff_hz, wrench)
+    spans = find_rises(motion) if chair else (RiseSpan(motion.start_s, motion.end_s),)
+    rises, scenarios, wrench = _each_rise(
+        request, (body, unit, worn), motion, spans, seat_off_time_s, chair, forces
     )
-    times = (scenario.phase1_duration_s, scenario.phase2_duration_s)
-    joints = {name: rise.summary.joint(times, 0, j) for j, name in enumerate(JOINTS)}
-    summary = rise.summary
-    balance = check(
-        body.foot,
-        float(summary.cop_min_m[0]),
-        float(summary.cop_max_m[0]),
-        bool(summary.floor_pulls[0]),
-    )
+    bounds = [phase_bounds(rise.motion, rise.seat_off_s) for rise in rises]
+    band = peak_band(scenarios[0], recording, bounds, cutoff_hz, wrench)
+    k = shown(rises)
+    rises[k] = replace(rises[k], band=band)
+    rise, scenario = rises[k], scenarios[k]
+    joints = joints_over(rises, scenarios, motion.start_s)
+    balance = balance_over(rises, body)
     return RecordedEstimate(
         request=request,
         scenario=scenario,
@@ -463,9 +451,9 @@ def estimate_recorded(
         ratings={j: rate(joints[j], request.rating) for j in JOINTS},
         closed_form=_unvalued_law(request),
         balance=balance,
-        sensitivity=fixed_motion_sensitivity(
-            unit, request.body_mass_kg, request.height_m, rise.phases, summary, worn
-        ),
-        warnings=_warnings(request, scenario, balance, rise, recording, wrench),
+        sensitivity=sensitivity_over(rises, unit, request.body_mass_kg, request.height_m, worn),
+        warnings=_warnings(request, scenario, balance, rises, recording, wrench),
         recorded=rise,
+        rises=tuple(rises),
+        part_s=(motion.start_s, motion.end_s),
     )
