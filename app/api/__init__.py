@@ -11,7 +11,7 @@ from typing import Final
 from fastapi import APIRouter, FastAPI
 
 from app.api.responses import COMMON_PROBLEMS
-from app.api.routes import devices, estimate, model, simulate, sizing
+from app.api.routes import devices, estimate, fit, model, simulate, sizing
 
 #: Where the API's routes are.
 PREFIX: Final = "/api/v1"
@@ -22,6 +22,7 @@ ROUTERS: Final[tuple[APIRouter, ...]] = (
     sizing.router,
     simulate.router,
     devices.router,
+    fit.router,
 )
 
 

@@ -1,14 +1,17 @@
-"""What the API's routes declare in the OpenAPI document beyond their bodies and answers."""
+"""What the API's routes declare in the OpenAPI document beyond their bodies, and how they answer CSV."""
 
 from __future__ import annotations
 
+from functools import lru_cache
 from typing import Any, Final
 
+from fastapi import HTTPException, Request, Response
 from pydantic import BaseModel
 
 from app.contract.problems import MEDIA_TYPE, Problem
 from app.contract.sizing import MotorCsvRequest
 from app.heavy import HeavyTurn
+from app.service.files import attachment
 
 #: Models the document defines though no route takes them as its JSON body: the problem
 #: shape, and the JSON text sent as a part of an upload.
@@ -53,3 +56,48 @@ COMMON_PROBLEMS: Final[dict[int | str, dict[str, Any]]] = {
     415: problem("Body not sent as application/json."),
     422: problem("A field was refused; `errors` names each one by its dotted path."),
 }
+
+
+@lru_cache(maxsize=64)
+def preferred(accept: str) -> str | None:
+    """Return "application/json" or "text/csv", whichever ``accept`` prefers; None if neither.
+
+    Cached: a client sends the same Accept header with every request, so each is parsed once.
+    """
+    best, best_q = None, 0.0
+    for part in (accept or "*/*").split(","):
+        media, *params = (p.strip() for p in part.split(";"))
+        q = 1.0
+        for param in params:
+            name, _, value = param.partition("=")
+            if name.strip() == "q":
+                try:
+                    q = float(value)
+                except ValueError:
+                    q = 0.0
+        for offer in ("application/json", "text/csv"):
+            if media in (offer, offer.split("/")[0] + "/*", "*/*") and q > best_q:
+                best, best_q = offer, q
+    return best
+
+
+def answer_type(request: Request) -> str:
+    """Return the media type to answer ``request`` in; 406 when its Accept allows neither."""
+    kind = preferred(request.headers.get("accept", ""))
+    if kind is None:
+        raise HTTPException(status_code=406, detail="This route answers application/json or text/csv.")
+    return kind
+
+
+def json_or_csv(csv_description: str, without_pinocchio: str) -> dict[int | str, dict[str, Any]]:
+    """Return the OpenAPI responses of a route answering JSON, or CSV when the Accept header prefers it."""
+    return {
+        200: {"description": csv_description, "content": {"text/csv": {"schema": {"type": "string"}}}},
+        406: problem("Accept allows neither application/json nor text/csv."),
+        501: problem(without_pinocchio),
+    }
+
+
+def csv_download(text: str, filename: str) -> Response:
+    """Return CSV ``text`` as a download named ``filename``."""
+    return Response(text, media_type="text/csv", headers=attachment(filename))

@@ -46,7 +46,7 @@ def profile_csv(profile: ProfileOut) -> str:
     positive); ankle and knee moments and the centre of pressure are empty in phase 1.
     """
     columns = [getattr(profile, name) for name in PROFILE_COLUMNS]
-    return _csv(PROFILE_COLUMNS, zip(*columns, strict=True))
+    return rows_csv(PROFILE_COLUMNS, zip(*columns, strict=True))
 
 
 def peaks_csv(batch: BatchResponse) -> str:
@@ -65,7 +65,7 @@ def peaks_csv(batch: BatchResponse) -> str:
             needs = [None] * (len(JOINTS) * len(JOINT_FIELDS))
         refused = item.problem.errors if item.problem is not None else []
         rows.append([i, item.ok, *needs, "; ".join(f"{e.field}: {e.message}" for e in refused)])
-    return _csv(PEAK_COLUMNS, rows)
+    return rows_csv(PEAK_COLUMNS, rows)
 
 
 def csv_cell(value: object) -> str:
@@ -81,7 +81,8 @@ def csv_cell(value: object) -> str:
     return str(value)
 
 
-def _csv(header: Iterable[str], rows: Iterable[Iterable[object]]) -> str:
+def rows_csv(header: Iterable[str], rows: Iterable[Iterable[object]]) -> str:
+    """Return a CSV of ``header`` and ``rows``, every cell as :func:`csv_cell` writes it."""
     out = io.StringIO()
     writer = csv.writer(out, lineterminator="\n")
     writer.writerow(header)

@@ -3,14 +3,13 @@
 from __future__ import annotations
 
 from contextlib import nullcontext
-from functools import lru_cache
-from typing import Annotated, Any, Literal
+from typing import Annotated, Literal
 
 from fastapi import APIRouter, Depends, File, Form, HTTPException, Request, Response, UploadFile
 from fastapi.concurrency import run_in_threadpool
 
 from app.api.coalescer import Coalescer
-from app.api.responses import BUSY_RESPONSE, heavy, json_text, problem
+from app.api.responses import BUSY_RESPONSE, answer_type, csv_download, heavy, json_or_csv, json_text
 from app.api.uploads import json_part, text_file
 from app.contract.estimate import BatchItem, BatchRequest, BatchResponse, EstimateRequest, EstimateResponse
 from app.contract.problems import Problem, ProblemError, from_input_error, validated
@@ -24,7 +23,7 @@ from app.service.estimate import (
     run_recorded,
     to_domain,
 )
-from app.service.files import attachment, peaks_csv, profile_csv
+from app.service.files import peaks_csv, profile_csv
 from app.service.response import profile_out
 from app.settings import Settings, app_settings
 from estimator.errors import InputError
@@ -33,67 +32,22 @@ from estimator.recorded.smoothing import DEFAULT_CUTOFF_HZ
 router = APIRouter(tags=["estimate"])
 
 
-@lru_cache(maxsize=64)
-def _preferred(accept: str) -> str | None:
-    """Return "application/json" or "text/csv", whichever ``accept`` prefers; None if neither.
-
-    Cached: a client sends the same Accept header with every request, so each is parsed once.
-    """
-    best, best_q = None, 0.0
-    for part in (accept or "*/*").split(","):
-        media, *params = (p.strip() for p in part.split(";"))
-        q = 1.0
-        for param in params:
-            name, _, value = param.partition("=")
-            if name.strip() == "q":
-                try:
-                    q = float(value)
-                except ValueError:
-                    q = 0.0
-        for offer in ("application/json", "text/csv"):
-            if media in (offer, offer.split("/")[0] + "/*", "*/*") and q > best_q:
-                best, best_q = offer, q
-    return best
-
-
-def _answer_type(request: Request) -> str:
-    """Return the media type to answer ``request`` in; 406 when its Accept allows neither."""
-    kind = _preferred(request.headers.get("accept", ""))
-    if kind is None:
-        raise HTTPException(status_code=406, detail="This route answers application/json or text/csv.")
-    return kind
-
-
-def _json_or_csv(csv_description: str, without_pinocchio: str) -> dict[int | str, dict[str, Any]]:
-    """Return the OpenAPI responses of a route answering JSON, or CSV when the Accept header prefers it."""
-    return {
-        200: {"description": csv_description, "content": {"text/csv": {"schema": {"type": "string"}}}},
-        406: problem("Accept allows neither application/json nor text/csv."),
-        501: problem(without_pinocchio),
-    }
-
-
-def _csv(text: str, filename: str) -> Response:
-    """Return CSV ``text`` as a download named ``filename``."""
-    return Response(text, media_type="text/csv", headers=attachment(filename))
-
-
 @router.post(
     "/estimate",
     response_model=EstimateResponse,
     summary="One patient's joint torques and motor ratings",
-    responses=_json_or_csv(
+    responses=json_or_csv(
         "The estimate (JSON), or with `Accept: text/csv` the sampled rise as CSV, numbers to 6 decimals.",
         "cross_check asked for on a server without the Pinocchio engine.",
     ),
 )
 async def estimate(body: EstimateRequest, request: Request) -> EstimateResponse | Response:
     """Return the EstimateResponse of the contract, or the profile CSV when asked for."""
-    kind = _answer_type(request)
+    kind = answer_type(request)
     coalescer: Coalescer = request.app.state.coalescer
     result = await coalescer.estimate(to_domain(body))
     if kind == "text/csv":  # the sampled rise alone: the CSV holds nothing else
-        return _csv(profile_csv(profile_out(result)), "sts-torque-profile.csv")
+        return csv_download(profile_csv(profile_out(result)), "sts-torque-profile.csv")
     return finish(body, result)
 
 
@@ -102,7 +56,7 @@ async def estimate(body: EstimateRequest, request: Request) -> EstimateResponse 
     response_model=BatchResponse,
     summary="Many patients in one call, vectorised",
     responses={
-        **_json_or_csv(
+        **json_or_csv(
             "One item per request (JSON), or with `Accept: text/csv` one row per request: each joint's "
             "needs and ratings, numbers to 6 decimals, and a refused request's problem.",
             "An item asks for cross_check on a server without Pinocchio.",
@@ -118,7 +72,7 @@ async def estimate_batch(
     A batch of more than 100 requests first waits for its turn among the server's heavy
     work; every batch is computed in the thread pool, off the event loop.
     """
-    kind = _answer_type(request)
+    kind = answer_type(request)
     if len(body.requests) > settings.max_batch:
         raise HTTPException(
             status_code=413,
@@ -127,7 +81,7 @@ async def estimate_batch(
     async with turn(request) if len(body.requests) > LARGE_BATCH else nullcontext():
         batch = await run_in_threadpool(_batch, body)
     if kind == "text/csv":
-        return _csv(peaks_csv(batch), "sts-torque-peaks.csv")
+        return csv_download(peaks_csv(batch), "sts-torque-peaks.csv")
     return batch
 
 
