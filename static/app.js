@@ -1,19 +1,21 @@
 // Progressive enhancement of the forms; every page works without it.
 // On every page with the Device worn section (the calculator, the population), it shows only
 // the chosen kind's inputs (none, an exoskeleton's legs, a prosthesis' leg, what it replaces
-// and the residual limb), and its part masses' unit. On the calculator:
+// and the residual limb), and its part masses' unit. On the calculator and a device's fit
+// page (the same patient fields):
 // - a unit switch never changes what was typed: beside the field, the typed value is shown
 //   in the other unit as you type (1 lb = 0.45359237 kg, 1 in = 2.54 cm), as the server
 //   writes it on a result page (app/web/units.py, conversions);
 // - only the height inputs of the chosen unit are shown;
 // - the explicit phase durations are shown only for "Explicit phase durations";
-// - after Calculate the answer (results or the values to check) takes the focus;
-// - a Print button appears next to the downloads.
+// - after Calculate the answer (results or the values to check) takes the focus.
+// Wherever there is one (the calculator's results, a fit's settings sheet), a Print button
+// appears.
 (function () {
   "use strict";
   var KG_PER_LB = 0.45359237;
   var M_PER_IN = 0.0254;
-  var form = document.getElementById("calculator");
+  var form = document.getElementById("calculator") || document.getElementById("fit");
   if (!form) { return; }
 
   // The field's text with a decimal comma read as a point, and its number; null if none.
@@ -103,7 +105,10 @@
   if (answer && window.location.hash === "#answer" && document.activeElement !== answer) {
     answer.focus();
   }
+})();
 
+(function () {
+  "use strict";
   var print = document.querySelector(".print-button");
   if (print) {
     print.hidden = false;

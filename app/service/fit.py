@@ -26,7 +26,7 @@ from sqlalchemy.exc import SQLAlchemyError
 
 from app.contract.estimate import EstimateRequest, RatingIn
 from app.contract.fit import Covered, FitRequest, FitResponse
-from app.contract.problems import FieldProblem, ProblemError, http_problem
+from app.contract.problems import FieldProblem, Problem, ProblemError, http_problem
 from app.contract.profiles import DeviceProfileOut, DeviceProfileVersionOut
 from app.contract.sizing import DutyCycleIn
 from app.service import fit_words, profiles
@@ -56,6 +56,8 @@ class FitAnswer:
     fit: Fit
     #: The profile at the version fitted.
     profile: Stands
+    #: The fit asked for.
+    request: FitRequest
 
 
 def stored(store: Store, profile_id: str, version: int | None = None) -> Stands:
@@ -127,7 +129,7 @@ def run(profile: Stands, req: FitRequest) -> FitAnswer:
         raise
     estimate = finish(estimate_request(profile, req, result), result.estimate)
     response = FitResponse.model_validate(_document(profile, result, estimate))
-    return FitAnswer(response=response, fit=result, profile=profile)
+    return FitAnswer(response=response, fit=result, profile=profile, request=req)
 
 
 def fitted(store: Store, profile_id: str, req: FitRequest, version: int | None = None) -> FitAnswer:
@@ -141,6 +143,38 @@ def fitted(store: Store, profile_id: str, req: FitRequest, version: int | None =
         As :func:`run`.
     """
     return run(stored(store, profile_id, version), req)
+
+
+@dataclass(frozen=True)
+class FitPage:
+    """What a fit page shows: the profile, and the fit once asked for, or why there is none."""
+
+    #: The profile at the version asked for; None when there is no such profile to fit.
+    profile: Stands | None
+    #: Why there is no profile to fit (404, 409); None when there is one.
+    problem: Problem | None = None
+    #: The fit, when the form asked for one and the patient could be fitted.
+    answer: FitAnswer | None = None
+    #: Why the patient could not be fitted, naming the request's field.
+    refused: InputError | None = None
+
+
+def page(store: Store, profile_id: str, version: int | None, req: FitRequest | None) -> FitPage:
+    """Return what the fit page of ``profile_id`` shows: the profile, and ``req``'s fit if given.
+
+    Nothing is raised for what a technician can put right: a profile that cannot be fitted
+    is the page's ``problem``, a patient that cannot be fitted its ``refused``.
+    """
+    try:
+        profile = stored(store, profile_id, version)
+    except ProblemError as exc:
+        return FitPage(profile=None, problem=exc.problem)
+    if req is None:
+        return FitPage(profile=profile)
+    try:
+        return FitPage(profile=profile, answer=run(profile, req))
+    except InputError as exc:
+        return FitPage(profile=profile, refused=exc)
 
 
 def estimate_request(profile: Stands, req: FitRequest, result: Fit) -> EstimateRequest:

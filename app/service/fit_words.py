@@ -49,6 +49,8 @@ FIELD_NOUNS: Final = {
     "stand": "the standing time after each rise",
     "rate": "the controller's rate",
 }
+#: A fit page's sheet or setpoints asked for before the patient was given.
+ENTER_MASS: Final = "Enter the body mass."
 #: A stored device the fit cannot put on this patient (a part beyond this patient's segment).
 PROFILE_REFUSED: Final = "The stored device cannot be worn by this patient: {message}."
 #: The calculator's choice of a stored device that no longer answers (removed or retired since).

@@ -1,4 +1,4 @@
-"""The technician's pages: the calculator, sizing for many patients, a recorded rise.
+"""The technician's pages: the calculator, sizing for many patients, a recorded rise, a device's fit.
 
 Plain HTML forms rendered by Jinja2 templates (``templates/``), which work without
 JavaScript; each route reads its form, makes one call into :mod:`app.service` and hands the
@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from fastapi import APIRouter
 
-from app.web.routes import calculator, motors, recorded, simulate, sizing
+from app.web.routes import calculator, fit, motors, recorded, simulate, sizing
 
 router = APIRouter(include_in_schema=False)
 router.include_router(calculator.router)
@@ -17,3 +17,4 @@ router.include_router(sizing.router)
 router.include_router(motors.router)
 router.include_router(recorded.router)
 router.include_router(simulate.router)
+router.include_router(fit.router)

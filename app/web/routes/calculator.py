@@ -22,6 +22,7 @@ from fastapi.responses import HTMLResponse
 
 from app.contract.estimate import EstimateRequest, EstimateResponse, Patient
 from app.contract.problems import MEDIA_TYPE, FieldProblem, invalid
+from app.service import fit
 from app.service.estimate import PageResult, page, profile_of, run, table_segments, to_domain
 from app.service.files import attachment, profile_csv
 from app.web import charts, form_fields, forms, units
@@ -149,6 +150,8 @@ async def index(request: Request) -> Response:
     """Return the form, and the results when it was submitted."""
     form = forms.read(request.query_params)
     estimate_request, result = _solve(form) if form.submitted else (None, None)
+    store = request.app.state.store
+    chosen = request.query_params.get("profile", "")[:40]
     context: dict[str, Any] = {
         "form": form,
         "choices": form_fields.CHOICES,
@@ -169,9 +172,14 @@ async def index(request: Request) -> Response:
         "query": request.url.query,
         "conversions": units.conversions(form.values) if form.submitted else {},
         "result": None,
+        "profile_choices": fit.live_choices(store),
+        "chosen_profile": chosen,
+        "fit_summary": None,
     }
     if result is not None and estimate_request is not None:
         context.update(result_context(estimate_request, result, form))
+        if chosen:  # the patient fitted to the stored device chosen beside the ad-hoc one
+            context["fit_summary"] = fit.summary(store, chosen, estimate_request)
     status = 422 if form.errors else 200
     response: Response = TEMPLATES.TemplateResponse(request, "index.html", context, status_code=status)
     if form.submitted:
