@@ -20,6 +20,7 @@ from app.contract.estimate import EstimateRequest
 from app.contract.problems import FieldProblem
 from app.contract.sizing import DutyCycleIn, MotorCheckRequest, MotorCheckResponse, MotorIn
 from app.contract.words import model_schema
+from app.service.fit_words import CHECK_WORDS  # each criterion in words: "power 21 % short"
 from app.service.sizing import MOTOR_CSV_FORMAT, motor_check, motors_from_csv
 from app.web import forms, motor_fields, patient
 from app.web.templating import page_context, render
@@ -34,14 +35,6 @@ MOTOR_FIELDS: Final = (
 )
 #: The duty cycle's fields and what they show at first: rises per hour, standing time [s].
 DUTY_DEFAULTS: Final = {"rises": "20", "stand": "30"}
-#: Each motor criterion in words, for the verdicts ("fails: power 21 % short").
-CHECK_WORDS: Final = {
-    "peak_torque_nm": "peak torque",
-    "cycle_rms_torque_nm": "continuous torque",
-    "speed_rpm": "speed",
-    "torque_speed": "torque at speed",
-    "power_w": "power",
-}
 
 
 def _motor_form(values: Mapping[str, str], errors: dict[str, str]) -> MotorIn | None:
