@@ -52,6 +52,7 @@ bench: $(TEST_STAMP) $(WRK)
 	$(BIN)/python bench/http_load.py
 	$(BIN)/python bench/load.py
 	$(BIN)/python bench/load.py --workers 2
+	$(BIN)/python bench/fit_load.py
 	$(BIN)/python bench/heavy.py
 
 # Where one route's time goes, in process: pyinstrument's call tree (ROUTE=estimate|batch|page).

@@ -11,15 +11,23 @@ meanwhile.
 
 Routes take a turn with the :data:`HeavyTurn` dependency (held until the route returns,
 whatever it raises), or with ``async with`` :func:`turn` where only part of a route is heavy.
+
+Work that is not heavy but takes a core for a tenth of a second (a device's fit, the first
+for a patient never seen) runs in the thread pool through :func:`in_thread`, at most
+``STS_HEAVY_CONCURRENCY`` at once: any more would only take turns at the interpreter's lock,
+each slower than alone, while holding threads the pool's other routes (a profile's change)
+wait for. The rest wait their turn without a thread.
 """
 
 from __future__ import annotations
 
-from collections.abc import AsyncIterator
+from collections.abc import AsyncIterator, Callable
 from contextlib import AbstractAsyncContextManager, asynccontextmanager
-from typing import Final
+from functools import partial
+from typing import Final, TypeVar
 
 import anyio
+import anyio.to_thread
 from fastapi import Depends, HTTPException, Request
 
 #: Batches of more requests than this take a turn; smaller ones are answered as they come.
@@ -35,13 +43,20 @@ BUSY: Final = (
 )
 
 
+T = TypeVar("T")
+
+
 class HeavyWork:
-    """At most ``concurrency`` heavy requests at once and ``queue`` waiting (one per application)."""
+    """At most ``concurrency`` heavy requests at once and ``queue`` waiting (one per application).
+
+    ``threads`` bounds the work run through :func:`in_thread` to as many at once.
+    """
 
     def __init__(self, concurrency: int, queue: int) -> None:
         self._turns = anyio.Semaphore(concurrency)
         self._queue = queue
         self._waiting = 0
+        self.threads = anyio.CapacityLimiter(concurrency)
 
     @property
     def waiting(self) -> int:
@@ -74,6 +89,12 @@ def turn(request: Request) -> AbstractAsyncContextManager[None]:
     """Return a turn of the serving app's heavy work, to hold with ``async with``."""
     heavy: HeavyWork = request.app.state.heavy
     return heavy.turn()
+
+
+async def in_thread(request: Request, fn: Callable[..., T], *args: object) -> T:
+    """Return ``fn(*args)`` computed in a worker thread, at most as many at once as heavy turns."""
+    heavy: HeavyWork = request.app.state.heavy
+    return await anyio.to_thread.run_sync(partial(fn, *args), limiter=heavy.threads)
 
 
 async def _held(request: Request) -> AsyncIterator[None]:

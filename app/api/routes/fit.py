@@ -4,8 +4,9 @@ The device and its actuators come from the stored profile (its current version, 
 ``?version=n``), never from the request. The answer is the contract's FitResponse, or with
 ``Accept: text/csv`` the planned rise at the settings as the controller's setpoints. A fit
 takes some milliseconds to a tenth of a second of a core (its first for a patient never
-seen), so it runs in the thread pool; with ``closed_loop`` it also simulates the rise and
-first waits for a heavy-work turn, as a simulation does (:mod:`app.heavy`).
+seen), so it runs in a worker thread, as many at once as the server has heavy-work turns
+(:func:`app.heavy.in_thread`); with ``closed_loop`` it also simulates the rise and first
+waits for a heavy-work turn, as a simulation does.
 """
 
 from __future__ import annotations
@@ -14,12 +15,11 @@ from contextlib import nullcontext
 from typing import Annotated
 
 from fastapi import APIRouter, Query, Request, Response
-from fastapi.concurrency import run_in_threadpool
 
 from app.api.responses import BUSY_RESPONSE, answer_type, csv_download, json_or_csv, problem
 from app.api.routes.devices import NOT_FOUND, ProfileId, StoreDep
 from app.contract.fit import FitRequest, FitResponse
-from app.heavy import turn
+from app.heavy import in_thread, turn
 from app.service import fit
 
 router = APIRouter(tags=["devices"])
@@ -53,8 +53,8 @@ async def fit_profile(
     """Return the stored profile fitted to the patient, or its setpoints as CSV when asked for."""
     kind = answer_type(request)
     async with turn(request) if body.closed_loop else nullcontext():
-        answer = await run_in_threadpool(fit.fitted, store, profile_id, body, version)
+        answer = await in_thread(request, fit.fitted, store, profile_id, body, version)
     if kind == "text/csv":
-        text = await run_in_threadpool(fit.setpoints_csv, answer, body.control_rate_hz)
+        text = await in_thread(request, fit.setpoints_csv, answer, body.control_rate_hz)
         return csv_download(text, fit.SETPOINTS_FILENAME)
     return answer.response

@@ -22,6 +22,7 @@ from fastapi.responses import HTMLResponse
 
 from app.contract.estimate import EstimateRequest, EstimateResponse, Patient
 from app.contract.problems import MEDIA_TYPE, FieldProblem, invalid
+from app.heavy import in_thread
 from app.service import fit
 from app.service.estimate import PageResult, page, profile_of, run, table_segments, to_domain
 from app.service.files import attachment, profile_csv
@@ -179,7 +180,7 @@ async def index(request: Request) -> Response:
     if result is not None and estimate_request is not None:
         context.update(result_context(estimate_request, result, form))
         if chosen:  # the patient fitted to the stored device chosen beside the ad-hoc one
-            context["fit_summary"] = fit.summary(store, chosen, estimate_request)
+            context["fit_summary"] = await in_thread(request, fit.summary, store, chosen, estimate_request)
     status = 422 if form.errors else 200
     response: Response = TEMPLATES.TemplateResponse(request, "index.html", context, status_code=status)
     if form.submitted:

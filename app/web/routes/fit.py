@@ -9,8 +9,8 @@ and hands the result to its template or download. Nothing about the patient is s
 pages are never cached, and the access log omits query
 strings.
 
-Plain functions, so they run in the thread pool: a patient's first fit takes a tenth of a
-second.
+The fit itself runs in a worker thread (:func:`app.heavy.in_thread`): a patient's first fit
+takes a tenth of a second of a core.
 """
 
 from __future__ import annotations
@@ -22,6 +22,7 @@ from fastapi import APIRouter, Request, Response
 from fastapi.responses import HTMLResponse
 
 from app.contract.problems import MEDIA_TYPE, FieldProblem, Problem, invalid
+from app.heavy import in_thread
 from app.service import fit
 from app.service.files import attachment
 from app.service.fit_words import CHECK_UNITS, CHECK_WORDS, ENTER_MASS, PACE_WORDS
@@ -31,10 +32,11 @@ from app.web.templating import TEMPLATES, page_context
 router = APIRouter(include_in_schema=False)
 
 
-def _shown(request: Request, profile_id: str) -> tuple[fit_form.FitForm, fit.FitPage]:
+async def _shown(request: Request, profile_id: str) -> tuple[fit_form.FitForm, fit.FitPage]:
     """Return the form of ``request`` and what the page of ``profile_id`` shows for it."""
     typed = fit_form.read(request.query_params)
-    shown = fit.page(request.app.state.store, profile_id, typed.version, typed.request)
+    store = request.app.state.store
+    shown = await in_thread(request, fit.page, store, profile_id, typed.version, typed.request)
     if shown.refused is not None:
         fit_form.refuse(typed.form, shown.refused)
     return typed, shown
@@ -79,17 +81,17 @@ def _page(request: Request, template: str, context: dict[str, Any], status: int)
 
 
 @router.get("/devices/{profile_id}/fit", response_class=HTMLResponse)
-def fit_page(profile_id: str, request: Request) -> Response:
+async def fit_page(profile_id: str, request: Request) -> Response:
     """Return the stored device and the patient's form, and the fit once the form is sent."""
-    typed, shown = _shown(request, profile_id)
+    typed, shown = await _shown(request, profile_id)
     context = _context(request, profile_id, typed, shown)
     return _page(request, "fit.html", context, _status(shown, typed.form.errors))
 
 
 @router.get("/devices/{profile_id}/fit/sheet", response_class=HTMLResponse)
-def fit_sheet(profile_id: str, request: Request) -> Response:
+async def fit_sheet(profile_id: str, request: Request) -> Response:
     """Return the fit's settings on one A4 page for the patient's file; the form until there is a fit."""
-    typed, shown = _shown(request, profile_id)
+    typed, shown = await _shown(request, profile_id)
     context = _context(request, profile_id, typed, shown)
     if shown.answer is None:
         if not typed.form.submitted and shown.problem is None:
@@ -99,11 +101,11 @@ def fit_sheet(profile_id: str, request: Request) -> Response:
 
 
 @router.get("/devices/{profile_id}/fit/setpoints.csv")
-def fit_setpoints(profile_id: str, request: Request) -> Response:
+async def fit_setpoints(profile_id: str, request: Request) -> Response:
     """Return the controller's setpoints at the fit's settings as CSV, or the problem to fix."""
-    typed, shown = _shown(request, profile_id)
+    typed, shown = await _shown(request, profile_id)
     if shown.answer is not None and typed.request is not None:
-        text = fit.setpoints_csv(shown.answer, typed.request.control_rate_hz)
+        text = await in_thread(request, fit.setpoints_csv, shown.answer, typed.request.control_rate_hz)
         headers = {**attachment(fit.SETPOINTS_FILENAME), "Cache-Control": "no-store"}
         return Response(text, media_type="text/csv", headers=headers)
     problem: Problem | None = shown.problem
