@@ -120,3 +120,13 @@ def test_three_patients_fitted_then_the_sheet_printed_on_one_a4_page(
     assert "118 kg" in text  # the patient's measurements as typed
     assert "Signature" in text
     assert "Back to the fit" not in text  # no navigation in print
+
+
+def test_at_390_px_the_fit_and_its_sheet_fit_the_screen(browser: Any, server: str, device: str) -> None:
+    with chromium.opened(browser) as page:
+        page.goto(f"{server}/devices/{device}/fit?mass=75&height=175&sex=male#answer")
+        assert page.is_hidden(".height-imperial")  # the calculator's script runs here too
+        assert chromium.overflow(page) == []
+        page.goto(f"{server}/devices/{device}/fit/sheet?mass=75&height=175&sex=male")
+        assert page.is_visible(".print-button")
+        assert chromium.overflow(page) == []
