@@ -159,6 +159,7 @@ def main() -> int:
     parser.add_argument("--seconds", type=float, default=60.0)
     parser.add_argument("--connections", type=int, default=64)
     parser.add_argument("--repeat", type=int, default=100, help="in-process fits timed by bench_fit")
+    parser.add_argument("--editors", type=int, default=EDITORS, help="connections changing the profile")
     args = parser.parse_args()
     work = Path(tempfile.mkdtemp(prefix="sts-fit-load-"))
     log, port, people = work / "server.log", free_port(), patients(200)
@@ -170,7 +171,7 @@ def main() -> int:
         fits = [{"method": "POST", "path": f"{where}/fit", "body": json.dumps({"patient": p}),
                  "type": "application/json"} for p in people]  # fmt: skip
         (work / "requests.lua").write_text(lua_table(fits))
-        editors = [Editor(port, where, f"editor {n + 1}") for n in range(EDITORS)]
+        editors = [Editor(port, where, f"editor {n + 1}") for n in range(args.editors)]
         until = time.monotonic() + args.seconds
         threads = [threading.Thread(target=e.edit, args=(until,)) for e in editors]
         for t in threads:
@@ -186,7 +187,8 @@ def main() -> int:
     others = sum(len(e.errors) for e in editors)
     kept = lost == 0 and whole and others == 0
     print(
-        f"editing    {EDITORS} connections changing the profile with If-Match: {seen} changes acknowledged, "
+        f"editing    {args.editors} connections changing the profile with If-Match: {seen} changes "
+        "acknowledged, "
         f"{sum(e.retried for e in editors)} refused 412 and sent again, {others} other errors; history "
         f"{'whole' if whole else 'NOT whole'}, lost updates {lost} {budget(kept, '0')}"
     )
