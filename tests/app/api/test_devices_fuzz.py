@@ -33,7 +33,10 @@ def test_device_routes_conform_to_their_schema(database_url: str) -> None:
         client.post(DEVICES, json=PROFILE, headers={"Authorization": f"Bearer {KEY}"})
     schema = schemathesis.openapi.from_asgi("/openapi.json", app).include(path_regex="^/api/v1/devices")
     operations = [result.ok() for result in schema.get_all_operations() if isinstance(result, Ok)]
-    assert len(operations) == 9
+    documented = [
+        method for path, item in app.openapi()["paths"].items() if path.startswith(DEVICES) for method in item
+    ]
+    assert len(operations) == len(documented)  # none that schemathesis could not read
 
     for operation in operations:
 
