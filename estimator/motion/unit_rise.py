@@ -69,7 +69,7 @@ def phase_motion(
     return minimum_jerk(start.q, end.q, duration_s, s)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class UnitPhase:
     """One phase of the unit body (M = 1 kg, H = 1 m, g = 1 m/s^2, T = 1 s) on the grid."""
 
@@ -87,13 +87,28 @@ class UnitPhase:
     gravity: FloatArray
     #: b: moments of the motion without gravity; ndarray (n, 3). [-]
     inertial: FloatArray
-    #: f: rate of change of the links' momentum (x, z); ndarray (n, 2). [-]
-    momentum_rate: FloatArray
-    #: Rows: integrals over s of a^2, a b, b^2 per joint (Simpson's rule); ndarray (3, 3). [-]
-    squares: FloatArray
     #: Largest |dq/ds| per joint: 15/8 |q1 - q0| for a minimum-jerk joint (exact), the grid's
     #: refined peak for the balanced rise's solved hip; ndarray (3,). [rad]
     peak_speed: FloatArray
+    #: The unit body's chain, for the figures derived on demand.
+    chain: Chain
+
+    @cached_property
+    def momentum_rate(self) -> FloatArray:
+        """f: rate of change of the links' momentum (x, z); ndarray (n, 2). [-]
+
+        On demand, as :attr:`squares`: a search over body masses reads neither.
+        """
+        m = self.motion
+        return floor_force(self.chain, m.q, m.qd, m.qdd, gravity=0.0)
+
+    @cached_property
+    def squares(self) -> FloatArray:
+        """Rows: integrals over s of a^2, a b, b^2 per joint (Simpson's rule); ndarray (3, 3). [-]"""
+        a, b, s = self.gravity, self.inertial, self.s
+        return np.stack(
+            [simpson(a * a, x=s, axis=0), simpson(a * b, x=s, axis=0), simpson(b * b, x=s, axis=0)]
+        )
 
     @property
     def extension_speed(self) -> FloatArray:
@@ -118,11 +133,8 @@ def _unit_phase(chain: Chain, number: int, start: Posture, end: Posture, traject
         motion=m,
         gravity=a,
         inertial=b,
-        momentum_rate=floor_force(chain, m.q, m.qd, m.qdd, gravity=0.0),
-        squares=np.stack(
-            [simpson(a * a, x=s, axis=0), simpson(a * b, x=s, axis=0), simpson(b * b, x=s, axis=0)]
-        ),
         peak_speed=speed,
+        chain=chain,
     )
 
 
