@@ -14,7 +14,9 @@ Both trajectories (:mod:`estimator.motion.trajectory`) depend on time only throu
 body only through its proportions, so this is exact algebra, not an approximation: the
 tests compare the scaled moments with Newton-Euler and Pinocchio at the patient's own size.
 :class:`UnitRise` holds a, b and f on a grid of :data:`GRID_POINTS` instants per phase,
-computed once per proportions, postures and trajectory (:func:`unit_rise`, cached).
+computed once per proportions, postures and trajectory (:func:`unit_rise`, cached); f and
+the integrals of the squares when first asked for, since a search over body masses builds
+rises it reads only a and b of.
 
 Every peak a patient can have is then the peak of a line family a + lambda b
 (:class:`estimator.mechanics.peaks.LineFamily`), and the centre of pressure a ratio of two such lines
