@@ -12,6 +12,7 @@ its own (the two phases of a rise), so that one look-up serves them all.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
 from typing import Final
@@ -97,6 +98,9 @@ def grid_peaks(s: FloatArray, values: FloatArray) -> tuple[FloatArray, FloatArra
 LEAD_TOLERANCE: Final = 1e-9
 #: Lambdas at which the lines leading somewhere in a range are first sought. [-]
 _PROBES: Final = 9
+#: A family asked about lambdas spanning more than this ratio gets the envelopes of all its
+#: lines, serving every lambda; a narrower range, those of the lines that can lead there. [-]
+WIDE_RANGE: Final = 2.0
 
 
 def line_peaks(a: FloatArray, b: FloatArray, lam: FloatArray) -> tuple[FloatArray, IndexArray]:
@@ -218,18 +222,55 @@ class LineFamilies:
         if self.blocks < 1 or self.a.shape[1] % self.blocks:
             raise ValueError(f"{self.a.shape[1]} columns do not make {self.blocks} equal blocks")
 
+    def _envelopes(self, lam: FloatArray) -> _Envelopes:
+        """Each block's 2w upper envelopes (of its w columns' lines, and of their negatives), merged.
+
+        Over the lambdas asked for so far: built again, over the union, when ``lam`` (p,
+        blocks) leaves that range, and over every lambda once a block's range is wide.
+        """
+        if self._built:
+            every, low, high, envelopes = self._built[0]
+            if every:  # a shared rise's usual state: no range to check
+                return envelopes
+            lo, hi = lam.min(axis=0), lam.max(axis=0)
+            if np.all(low <= lo) and np.all(hi <= high):
+                return envelopes
+            lo, hi = np.minimum(lo, low), np.maximum(hi, high)
+        else:
+            lo, hi = lam.min(axis=0), lam.max(axis=0)
+        every = bool(np.any(hi > WIDE_RANGE * lo))
+        if every:
+            lo, hi = np.zeros(self.blocks), np.full(self.blocks, np.inf)
+        envelopes = self._build(lo, hi)
+        self._built[:] = [(every, lo, hi, envelopes)]
+        return envelopes
+
     @cached_property
-    def _envelopes(self) -> _Envelopes:
-        """Each block's 2w upper envelopes (of its w columns' lines, and of their negatives), merged."""
+    def _built(self) -> list[tuple[bool, FloatArray, FloatArray, _Envelopes]]:
+        """The envelopes last built, after whether they serve every lambda and the lowest and
+        highest per block they serve; or none yet."""
+        return []
+
+    def _build(self, lo: FloatArray, hi: FloatArray) -> _Envelopes:
+        """Return the envelopes that serve block g's lambdas from ``lo[g]`` to ``hi[g]`` (0 to inf: all).
+
+        A narrower range is served by the envelopes of the only lines that can lead there
+        (:func:`leading_instants`): within it they are the whole family's, break for break.
+        """
         width = self.a.shape[1] // self.blocks
         breaks, lines, ab = [], [], []
         for g in range(self.blocks):
             columns = range(g * width, (g + 1) * width)
-            envelopes = [
-                upper_envelope(sign * self.a[:, c], sign * self.b[:, c])
-                for c in columns
-                for sign in (1.0, -1.0)
-            ]
+            envelopes = []
+            for c in columns:
+                a, b = self.a[:, c], self.b[:, c]
+                if math.isinf(hi[g]):
+                    rows: IndexArray = np.arange(len(a))
+                else:
+                    rows = leading_instants(a, b, np.unique(np.linspace(lo[g], hi[g], _PROBES)))
+                for sign in (1.0, -1.0):
+                    kept, at = upper_envelope(sign * a[rows], sign * b[rows])
+                    envelopes.append((rows[kept], at))
             merged = np.unique(np.concatenate([at for _, at in envelopes]))
             lower_ends = np.concatenate([[-np.inf], merged])  # a lambda in each stretch
             line = np.stack(
@@ -257,7 +298,7 @@ class LineFamilies:
 
         ``lam`` is (p, blocks): one lambda per block and patient.
         """
-        env = self._envelopes
+        env = self._envelopes(lam)
         p = len(lam)
         stretch = np.empty((p, self.blocks), dtype=np.intp)
         for g, at in enumerate(env.breaks):

@@ -11,7 +11,7 @@ from estimator.estimate.cohort import CHUNK, Cohort, summarise
 from estimator.estimate.compute import Estimate, estimate, estimate_table_patients, shared_rise
 from estimator.estimate.inputs import EstimateInput, scenario_of
 from estimator.mechanics.dynamics import joint_moments
-from estimator.mechanics.peaks import upper_envelope
+from estimator.mechanics.peaks import LineFamilies, upper_envelope
 from estimator.motion.scenario import Scenario
 from estimator.motion.trajectory import Trajectory
 
@@ -131,6 +131,28 @@ def test_envelope_look_up_finds_the_grid_maximum(trajectory: Trajectory) -> None
     columns = np.arange(family.a.shape[1])
     # Equal values (the phase-1 ankle and knee power is zero everywhere) may pick any instant.
     np.testing.assert_array_equal(scan[np.arange(len(lam))[:, None], got, columns], scan.max(axis=1))
+
+
+@pytest.mark.parametrize("trajectory", ["balanced", "joint_minimum_jerk"])
+def test_envelopes_of_narrow_ranges_find_the_grid_maximum(trajectory: Trajectory) -> None:
+    # A family asked about one lambda, then ranges near it and beyond it, builds the
+    # envelopes of the lines leading there only, then again over the union: each answer
+    # against a scan of the whole grid, and the same index as a family built over all lambdas.
+    unit = scenario_of(EstimateInput(75.0, 1.75, "female", trajectory=trajectory)).unit
+    family = LineFamilies(unit.signals.a, unit.signals.b, blocks=2)
+    everything = LineFamilies(unit.signals.a, unit.signals.b, blocks=2)
+    rng = np.random.default_rng(17)
+    columns = np.arange(family.a.shape[1])
+    for low, high, p in [(0.1, 0.1, 1), (0.09, 0.12, 7), (0.13, 0.15, 5), (0.02, 0.03, 40), (1e-3, 5.0, 50)]:
+        lam = np.stack([rng.uniform(low, high, p), rng.uniform(low, high, p)[::-1]], axis=1)
+        per_column = np.repeat(lam, family.a.shape[1] // 2, axis=1)
+        scan = np.abs(family.a[None] + per_column[:, None] * family.b[None])
+        got = family.largest(lam)
+        # Equal values (the phase-1 ankle and knee power is zero everywhere) may pick any instant.
+        np.testing.assert_array_equal(scan[np.arange(p)[:, None], got, columns], scan.max(axis=1))
+        np.testing.assert_array_equal(
+            got, everything.largest(np.concatenate([[[1e-4, 1e-4]], lam, [[9.0, 9.0]]]))[1:-1]
+        )
 
 
 def test_many_patients_together_equal_each_alone() -> None:
