@@ -138,9 +138,10 @@ def leading_instants(a: FloatArray, b: FloatArray, probes: FloatArray) -> IndexA
     range, rounding included.
     """
     lo, hi = float(probes[0]), float(probes[-1])
-    values = a[:, None] + b[:, None] * probes
-    top = np.argmax(np.abs(values), axis=0)
-    sign = np.sign(values[top, np.arange(len(probes))])
+    # A row per lambda: numpy's loops then run along the instants, not along a few lambdas.
+    values = a + b * probes[:, None]
+    top = np.argmax(np.abs(values), axis=1)
+    sign = np.sign(values[np.arange(len(probes)), top])
     la, lb = sign * a[top], sign * b[top]  # the probes' leading lines, signed to lead
     scale = float(np.abs(a).max() + max(abs(lo), abs(hi)) * np.abs(b).max())
     slack = LEAD_TOLERANCE * scale
@@ -150,10 +151,11 @@ def leading_instants(a: FloatArray, b: FloatArray, probes: FloatArray) -> IndexA
     # H's kinks: the crossings where both lines are on H (within rounding; more costs nothing).
     on = la + lb * cross[:, None]
     cross = cross[(on >= on.max(axis=1, keepdims=True) - slack).sum(axis=1) >= 2]
-    at = np.concatenate([[lo, hi], cross])
+    # Once each: probes led by one line give its crossings many times over.
+    at = np.unique(np.concatenate([[lo, hi], cross]))
     envelope = (la + lb * at[:, None]).max(axis=1)
-    reach = np.abs(a[:, None] + b[:, None] * at)
-    return np.flatnonzero((reach >= envelope - slack).any(axis=1))
+    reach = np.abs(a + b * at[:, None])
+    return np.flatnonzero((reach >= (envelope - slack)[:, None]).any(axis=0))
 
 
 def upper_envelope(a: FloatArray, b: FloatArray) -> tuple[IndexArray, FloatArray]:
