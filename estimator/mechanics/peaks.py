@@ -249,8 +249,7 @@ class LineFamilies:
 
     @cached_property
     def _built(self) -> list[tuple[bool, FloatArray, FloatArray, _Envelopes]]:
-        """The envelopes last built, after whether they serve every lambda and the lowest and
-        highest per block they serve; or none yet."""
+        """The envelopes last built and what they serve: every lambda, or per block a range; or none."""
         return []
 
     def _build(self, lo: FloatArray, hi: FloatArray) -> _Envelopes:
