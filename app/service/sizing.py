@@ -1,20 +1,16 @@
 """Sizing one device: sweeps, populations and motor checks, from contract to estimator and back.
 
-Like :mod:`app.service.estimate`, the one path every front end (API and pages) takes.
+Like :mod:`app.service.estimate`, the one path every front end (API and pages) takes. An
+uploaded motor list is read by :mod:`app.service.motor_csv`, whose names this module passes on.
 """
 
 from __future__ import annotations
 
-import csv
-import io
 import math
 from dataclasses import replace
-from typing import Final
 
 import numpy as np
-from pydantic import ValidationError
 
-from app.contract.problems import FieldProblem, field_problems
 from app.contract.sizing import (
     CheckOut,
     CoverageOut,
@@ -35,8 +31,12 @@ from app.contract.sizing import (
     SweepRequest,
     SweepResponse,
 )
-from app.contract.words import allowed_range, model_schema
 from app.service.estimate import device_of, to_domain
+from app.service.motor_csv import MAX_MOTORS as MAX_MOTORS
+from app.service.motor_csv import MOTOR_COLUMNS as MOTOR_COLUMNS
+from app.service.motor_csv import MOTOR_CSV_FORMAT as MOTOR_CSV_FORMAT
+from app.service.motor_csv import gear_efficiency as gear_efficiency
+from app.service.motor_csv import motors_from_csv as motors_from_csv
 from estimator.errors import InputError
 from estimator.estimate.compute import Estimate, estimate, estimate_many
 from estimator.estimate.inputs import EstimateInput
@@ -44,26 +44,6 @@ from estimator.estimate.rating import Rating
 from estimator.joints import JOINTS
 from estimator.sizing.duty import DutyCycle, Motor, check_motor, cycle, smallest_passing
 from estimator.sizing.population import Population, coverage, size
-from estimator.spreadsheet import delimiter_of, number, too_many_cells
-
-#: Columns of an uploaded motor list; the first five are required.
-MOTOR_COLUMNS: Final = (
-    "name",
-    "continuous_torque_nm",
-    "peak_torque_nm",
-    "max_speed_rpm",
-    "gear_ratio",
-    "gear_efficiency",
-    "rotor_inertia_kg_m2",
-    "max_power_w",
-)
-MAX_MOTORS: Final = 500
-#: The motor CSV's format in words, for the page and the API's description.
-MOTOR_CSV_FORMAT: Final = (
-    "Header: name, continuous_torque_nm, peak_torque_nm, max_speed_rpm, gear_ratio; optional "
-    "gear_efficiency in per cent (0-1 also accepted), rotor_inertia_kg_m2, max_power_w. Cells "
-    "separated by commas, or by semicolons with decimal commas (as spreadsheets save them)."
-)
 
 
 def sweep(req: SweepRequest) -> SweepResponse:
@@ -199,98 +179,3 @@ def motor_check(req: MotorCheckRequest) -> MotorCheckResponse:
         ],
         smallest_passing=smallest_passing(result, duty, motors),
     )
-
-
-def gear_efficiency(value: float) -> float:
-    """Return a gear efficiency typed in per cent (above 1) or as a fraction (0-1) as a fraction.
-
-    The pages and the motor CSV take per cent, as datasheets print it, and accept a fraction
-    too; 1 is read as the fraction 1 (100 %), since a 1 % gearbox is not one.
-    """
-    return value / 100.0 if value > 1.0 else value
-
-
-def _header_problem(header: list[str]) -> FieldProblem | None:
-    """Return the problem with a motor list's first line, None when it names the columns right."""
-    missing = [c for c in MOTOR_COLUMNS[:5] if c not in header]
-    unknown = [c for c in header if c not in MOTOR_COLUMNS]
-    words = [
-        *([f"missing {', '.join(missing)}"] if missing else []),
-        *([f"unknown {', '.join(unknown)}"] if unknown else []),
-    ]
-    return FieldProblem(field="file.line_1", message=f"header: {'; '.join(words)}") if words else None
-
-
-def _gear_efficiency_problem(problem: FieldProblem) -> FieldProblem:
-    """Return a refused gear efficiency's problem in per cent, as the CSV takes it."""
-    schema = model_schema(MotorIn)
-    node = schema["properties"]["gear_efficiency"]
-    span = allowed_range(schema, node, "gear_efficiency", 0.01, "%")
-    return FieldProblem(field=problem.field, message=f"gear_efficiency must be {span} (or the fraction)")
-
-
-def _motor_row(
-    cells: dict[str, str], where: str, delimiter: str
-) -> tuple[MotorIn | None, list[FieldProblem]]:
-    """Return the motor of one row's cells, or None and the problems of the row at ``where``."""
-    values: dict[str, object] = {"name": cells["name"]}
-    problems = []
-    for column in MOTOR_COLUMNS[1:]:
-        text_value = cells.get(column, "")
-        if not text_value:
-            continue
-        try:
-            value = number(text_value, delimiter)
-        except ValueError:
-            value = math.nan
-        if not math.isfinite(value):
-            problems.append(FieldProblem(field=f"{where}.{column}", message=f"{column} must be a number"))
-        values[column] = gear_efficiency(value) if column == "gear_efficiency" else value
-    if problems:
-        return None, problems
-    try:
-        return MotorIn.model_validate(values), []
-    except ValidationError as exc:
-        errors = exc.errors(include_url=False, include_input=False)
-        refused = field_problems(errors, model_schema(MotorIn), prefix=where, whole="the row")
-        return None, [
-            _gear_efficiency_problem(p) if p.field.endswith(".gear_efficiency") else p for p in refused
-        ]
-
-
-def motors_from_csv(text: str) -> tuple[list[MotorIn], list[FieldProblem]]:
-    """Return the motors of an uploaded CSV and, line by line, the rows refused.
-
-    The first line names the columns (:data:`MOTOR_COLUMNS`, any order; name,
-    continuous_torque_nm, peak_torque_nm, max_speed_rpm and gear_ratio required). Empty
-    optional cells take the default; gear_efficiency is in per cent (0-1 also accepted, see
-    :func:`gear_efficiency`). Comma- or semicolon-separated, with decimal commas in the latter
-    (:mod:`estimator.spreadsheet`). Problems name the line: ``file.line_4.peak_torque_nm``.
-    """
-    delimiter = delimiter_of(text)
-    reader = csv.DictReader(io.StringIO(text), delimiter=delimiter)
-    header = [h.strip() for h in (reader.fieldnames or [])]
-    refused = _header_problem(header)
-    if refused is not None:
-        return [], [refused]
-    motors: list[MotorIn] = []
-    problems: list[FieldProblem] = []
-    for row in reader:
-        line = reader.line_num  # physical line, blank lines counted
-        extra = [v for v in row.get(None) or [] if v.strip()]
-        cells = {k.strip(): (v or "").strip() for k, v in row.items() if k is not None}
-        if not any(cells.values()) and not extra:
-            continue
-        if extra:
-            message = too_many_cells(len(header) + len(row.get(None) or []), len(header), delimiter)
-            problems.append(FieldProblem(field=f"file.line_{line}", message=message))
-            continue
-        motor, row_problems = _motor_row(cells, f"file.line_{line}", delimiter)
-        problems.extend(row_problems)
-        if motor is not None:
-            motors.append(motor)
-    if not motors and not problems:
-        problems.append(FieldProblem(field="file", message="no motor rows"))
-    if len(motors) > MAX_MOTORS:
-        problems.append(FieldProblem(field="file", message=f"at most {MAX_MOTORS} motors per file"))
-    return motors, problems
