@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any, Final
@@ -9,6 +10,7 @@ from typing import Any, Final
 from fastapi import Request, Response
 from fastapi.templating import Jinja2Templates
 from jinja2 import pass_context
+from jinja2.filters import do_format
 
 from estimator import __version__
 from estimator.body.anthropometry import ANTHROPOMETRIC_TABLES
@@ -31,6 +33,21 @@ def static_url(context: Any, path: str) -> str:
     """
     return f"{context['request'].scope.get('root_path', '')}/static/{path}"
 
+
+#: A minus before a number that rounded to zero ("-0", "-0.00"), not before "-0.05" or "10-0".
+SIGNED_ZERO: Final = re.compile(r"(?<![\w.])-(?=0(?:\.0*)?(?![\d.]))")
+
+
+def format_number(value: str, *args: Any, **kwargs: Any) -> str:
+    """Return Jinja's ``format`` filter's text without the sign of a zero: "0 J", never "-0 J".
+
+    A small negative (-0.2 J of work absorbed) printed with "%.0f" is "-0"; a reader takes the
+    sign for a direction the value does not have. Every page's ``|format`` goes through here.
+    """
+    return SIGNED_ZERO.sub("", do_format(value, *args, **kwargs))
+
+
+TEMPLATES.env.filters["format"] = format_number
 
 # JOINTS: the joints in order, for the templates to loop over rather than name.
 # The registries, so that pages name tables and trajectories as the domain does.

@@ -21,7 +21,7 @@ from app.contract.problems import FieldProblem
 from app.contract.sizing import DutyCycleIn, MotorCheckRequest, MotorCheckResponse, MotorIn
 from app.contract.words import model_schema
 from app.service.sizing import MOTOR_CSV_FORMAT, motor_check, motors_from_csv
-from app.web import forms, motor_fields, patient
+from app.web import forms, motor_fields, patient, verdicts
 from app.web.templating import page_context, render
 from estimator.errors import InputError
 
@@ -34,14 +34,6 @@ MOTOR_FIELDS: Final = (
 )
 #: The duty cycle's fields and what they show at first: rises per hour, standing time [s].
 DUTY_DEFAULTS: Final = {"rises": "20", "stand": "30"}
-#: Each motor criterion in words, for the verdicts ("fails: power 21 % short").
-CHECK_WORDS: Final = {
-    "peak_torque_nm": "peak torque",
-    "cycle_rms_torque_nm": "continuous torque",
-    "speed_rpm": "speed",
-    "torque_speed": "torque at speed",
-    "power_w": "power",
-}
 
 
 def _motor_form(values: Mapping[str, str], errors: dict[str, str]) -> MotorIn | None:
@@ -133,7 +125,7 @@ class MotorsForm:
             request,
             form=forms.Form(values=values, errors=errors),
             motor_fields=MOTOR_FIELDS,
-            check_words=CHECK_WORDS,
+            verdict=verdicts.criterion_verdict,
             csv_format=MOTOR_CSV_FORMAT,
             result=None,
             csv_problems=[],

@@ -42,8 +42,8 @@ def _cells(html: str) -> list[str]:
 
 
 def test_motor_verdicts_are_words() -> None:
-    # A motor short of power at the knee: the verdict says which criterion and by how much,
-    # in words, not a field name with a negative margin.
+    # A motor short of power at the knee: the verdict says which criterion, what the motor
+    # gives and what is needed, in words, not a field name with a negative margin.
     weak = client.post(f"/motors?{QUERY}", data={**MOTOR_FORM, "m_power": "20"})
     assert weak.status_code == 200
     cells = _cells(weak.text)
@@ -51,8 +51,8 @@ def test_motor_verdicts_are_words() -> None:
     for cell in cells:
         assert "_" not in cell
         assert "margin" not in cell
-        assert re.search(r"^(passes|fails): [a-z ()]+ \d+ % (short|to spare)$", cell), cell
-    assert any(re.search(r"^fails: power \d+ % short$", cell) for cell in cells), cells
+        assert re.search(r"^(passes|fails): [a-z]+ .*needs [\d.]+ ", cell), cell
+    assert any(re.search(r"^fails: gives 20 W, needs [\d.]+ W$", cell) for cell in cells), cells
 
 
 def test_gear_efficiency_in_per_cent_or_as_a_fraction_in_the_form_and_the_csv() -> None:
