@@ -8,7 +8,9 @@ from __future__ import annotations
 
 from typing import Final
 
-from fastapi import APIRouter, FastAPI
+from fastapi import APIRouter, FastAPI, Security
+from fastapi.params import Depends
+from fastapi.security import HTTPBearer
 
 from app.api.responses import COMMON_PROBLEMS
 from app.api.routes import devices, estimate, model, simulate, sizing
@@ -24,12 +26,24 @@ ROUTERS: Final[tuple[APIRouter, ...]] = (
     devices.router,
 )
 
+#: The API key as the OpenAPI document declares it, so that the docs' Authorize button and
+#: generated clients send it. Declared only: the Guard (:mod:`app.middleware`) checks the key
+#: before any route runs, so this dependency refuses nothing (``auto_error=False``).
+BEARER: Final = HTTPBearer(
+    auto_error=False,
+    scheme_name="bearer",
+    description="An API key (STS_API_KEYS) or an editor key (STS_EDITOR_KEYS): "
+    "`Authorization: Bearer <key>`.",
+)
 
-def include(app: FastAPI) -> None:
+
+def include(app: FastAPI, keyed: bool = False) -> None:
     """Include each router of the API in ``app`` under :data:`PREFIX`, with the problems all answer.
 
     Each on the app itself rather than through one router of routers, so that a request
-    is matched one router deep.
+    is matched one router deep. ``keyed`` (API keys are set) declares :data:`BEARER` on
+    every operation; without keys the document is as it was.
     """
+    dependencies: list[Depends] = [Security(BEARER)] if keyed else []
     for router in ROUTERS:
-        app.include_router(router, prefix=PREFIX, responses=COMMON_PROBLEMS)
+        app.include_router(router, prefix=PREFIX, responses=COMMON_PROBLEMS, dependencies=dependencies)
