@@ -83,6 +83,8 @@ def _configure_access_log() -> None:
     ACCESS_LOG.setLevel(logging.INFO)
 
 
+#: The pages that take a file and refuse one over the body limit in words (the Guard lets it in).
+UPLOAD_PAGES: Final = ("/motors", "/recorded")
 #: Warmed at start-up: the default patients' kinds (law, envelopes), so no request pays for them.
 WARM_UP: Final = (EstimateInput(75.0, 1.75, "female"), EstimateInput(75.0, 1.75, "male"))
 
@@ -159,6 +161,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         media_types=posts,
         api_keys=keys,
         body_timeout_s=settings.body_timeout_s,
+        upload_pages=UPLOAD_PAGES,
     )
     return app
 

@@ -98,7 +98,9 @@ class Guard:
     """ASGI middleware: access log, 401 without an API key, 413 for oversized bodies, 415 for wrong types.
 
     ``media_types`` maps each path that takes a POST body to the media types it accepts;
-    ``api_keys`` (empty: none needed) are the keys ``/api`` requests must carry.
+    ``api_keys`` (empty: none needed) are the keys ``/api`` requests must carry. A body
+    announced over the limit to one of ``upload_pages`` is let in, to be cut off at the limit
+    as it streams (:class:`BodyTooLargeError`), so that the page refuses it in words.
     """
 
     def __init__(
@@ -110,8 +112,10 @@ class Guard:
         media_types: Mapping[str, tuple[str, ...]] | None = None,
         api_keys: tuple[str, ...] = (),
         body_timeout_s: float = 10.0,
+        upload_pages: tuple[str, ...] = (),
     ) -> None:
         self.app = app
+        self.upload_pages = upload_pages
         self.api_keys = api_keys
         self.body_timeout_s = body_timeout_s
         self.max_body_bytes = max_body_bytes
@@ -125,7 +129,7 @@ class Guard:
         if keyed and not key_accepted(_header(scope, b"authorization"), self.api_keys):
             return http_problem(401, UNAUTHORISED), {"WWW-Authenticate": "Bearer"}
         length = _header(scope, b"content-length")
-        if length.isdigit() and int(length) > self.max_body_bytes:
+        if length.isdigit() and int(length) > self.max_body_bytes and path not in self.upload_pages:
             return too_large(self.max_body_bytes), {}
         allowed = self.media_types.get(path)
         if scope.get("method") == "POST" and allowed is not None:

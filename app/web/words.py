@@ -1,5 +1,7 @@
 """What the device profile pages say from Python: field names in messages, refusals, changes.
 
+Also the upload pages' refusal of a file over the server's limits (:func:`file_too_large`).
+
 The pages' other sentences are in their templates; these are the ones the code composes
 (a refused value beside its field, a row of a version's changes), kept here together so
 they can be read, and translated, in one place.
@@ -111,3 +113,11 @@ def joint_row(joint: str, what: str) -> str:
 def part_row(label: str, n: int) -> str:
     """Return a part's row label, numbered from the second part on the same segment."""
     return label if n == 1 else f"{label} (part {n})"
+
+
+def file_too_large(limit_bytes: int, whole_form: bool = False) -> str:
+    """Return the message for an uploaded file over ``limit_bytes`` (``whole_form``: the request's limit)."""
+    size = f"{plain_number(limit_bytes / 1e6)} MB"
+    if whole_form:
+        return f"The upload is larger than this server takes in one form ({size}): choose a shorter file."
+    return f"The file is larger than this server takes ({size}): choose a shorter file."

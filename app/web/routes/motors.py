@@ -20,8 +20,9 @@ from app.contract.estimate import EstimateRequest
 from app.contract.problems import FieldProblem
 from app.contract.sizing import DutyCycleIn, MotorCheckRequest, MotorCheckResponse, MotorIn
 from app.contract.words import model_schema
+from app.middleware import BodyTooLargeError
 from app.service.sizing import MOTOR_CSV_FORMAT, motor_check, motors_from_csv
-from app.web import forms, motor_fields, patient, verdicts
+from app.web import forms, motor_fields, patient, verdicts, words
 from app.web.templating import page_context, render
 from estimator.errors import InputError
 
@@ -63,7 +64,10 @@ class MotorsForm:
     data: dict[str, str]
     posted: bool
     upload: str | None = None
-    upload_problems: tuple[FieldProblem, ...] = ()
+    #: Why the uploaded file was refused unread ("" when it was not).
+    upload_error: str = ""
+    #: The status of the page: 413 when the whole form was over the server's limit.
+    status: int | None = None
 
     @classmethod
     async def read(cls, request: Request, limit_bytes: int) -> MotorsForm:
@@ -71,16 +75,20 @@ class MotorsForm:
         form = cls(request.query_params, dict(request.query_params), request.method == "POST")
         if not form.posted:
             return form
-        posted = await request.form()
+        try:
+            posted = await request.form()
+        except BodyTooLargeError:  # cut off as it streamed: the page says so, in words
+            limit = request.app.state.settings.max_body_bytes
+            form.upload_error = words.file_too_large(limit, whole_form=True)
+            form.status = 413
+            return form
         try:
             form.data.update({k: v.strip() for k, v in posted.items() if isinstance(v, str)})
             upload = posted.get("file")
             if upload is not None and not isinstance(upload, str) and upload.filename:
                 raw = await upload.read(limit_bytes + 1)
                 if len(raw) > limit_bytes:
-                    form.upload_problems = (
-                        FieldProblem(field="file", message=f"at most {limit_bytes / 1e6:g} MB"),
-                    )
+                    form.upload_error = words.file_too_large(limit_bytes)
                 else:
                     form.upload = raw.decode("utf-8-sig", errors="replace")
         finally:
@@ -102,9 +110,9 @@ class MotorsForm:
     def _candidates(
         self, values: Mapping[str, str], errors: dict[str, str]
     ) -> tuple[list[MotorIn], list[FieldProblem]]:
-        motors, problems = (
-            ([], list(self.upload_problems)) if self.upload is None else motors_from_csv(self.upload)
-        )
+        motors, problems = ([], []) if self.upload is None else motors_from_csv(self.upload)
+        if self.upload_error:
+            errors["file"] = self.upload_error
         single = _motor_form(values, errors)
         if single is not None:
             motors.append(single)
@@ -140,7 +148,9 @@ class MotorsForm:
         context["csv_problems"] = problems
         if estimate_request is not None and duty is not None and motors and not problems and not errors:
             context["result"] = self._check(estimate_request, duty, motors, errors)
-        return render(request, "motors.html", context, {**errors, **({"file": "x"} if problems else {})})
+        response = render(request, "motors.html", context, {**errors, **({"file": "x"} if problems else {})})
+        response.status_code = self.status or response.status_code
+        return response
 
     @staticmethod
     def _check(

@@ -19,6 +19,7 @@ from fastapi.responses import HTMLResponse
 from app.contract.estimate import EstimateRequest, ProfileOut
 from app.contract.joints import ANGLE
 from app.heavy import turn
+from app.middleware import BodyTooLargeError
 from app.service.estimate import (
     Processing,
     forces_from_upload,
@@ -27,7 +28,7 @@ from app.service.estimate import (
     recording_from_upload,
 )
 from app.settings import Settings
-from app.web import charts, forms, patient
+from app.web import charts, forms, patient, words
 from app.web.routes.calculator import result_context
 from app.web.templating import page_context, render
 from estimator.errors import InputError
@@ -89,7 +90,11 @@ class RecordedForm:
         form = cls()
         if request.method != "POST":
             return form
-        posted = await request.form()
+        try:
+            posted = await request.form()
+        except BodyTooLargeError:  # cut off as it streamed (the Guard let it in): said in words
+            form.errors["file"] = words.file_too_large(settings.max_body_bytes, whole_form=True)
+            return form
         try:
             form.typed = {k: v.strip() for k, v in posted.items() if isinstance(v, str)}
             form.values.update({k: form.typed[k] for k in NUMBERS if k in form.typed})

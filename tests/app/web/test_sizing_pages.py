@@ -117,7 +117,8 @@ def test_the_pages_upload_limits_come_from_the_settings() -> None:
     motors = {"file": ("m.csv", header + "EC45,0.3,2.5,6000,100\n" * 5, "text/csv")}
     r = small.post(f"/motors?{QUERY}", data={"rises": "20", "stand": "30"}, files=motors)
     assert r.status_code == 422
-    assert [li.get_text() for li in _soup(r.text).select(".error-summary li")] == ["file: at most 5e-05 MB"]
+    refused = "The file is larger than this server takes (0.00005 MB): choose a shorter file."
+    assert [li.get_text() for li in _soup(r.text).select(".error-summary li")] == [refused]
     assert (
         client.post(f"/motors?{QUERY}", data={"rises": "20", "stand": "30"}, files=motors).status_code == 200
     )
