@@ -293,6 +293,14 @@ class CheckOut(_Out):
     passes: bool = Field(description="need <= capacity.")
 
 
+class SpeedPointOut(_Out):
+    """The instant closest to the motor's torque-speed line, where torque_speed is found (motor shaft)."""
+
+    speed_rpm: float = Field(description="Motor speed there [rpm].")
+    torque_nm: float = Field(description="Torque needed there [N*m].")
+    available_torque_nm: float = Field(description="Torque the motor gives at that speed [N*m].")
+
+
 class MotorJoint(_Out):
     """A motor against one joint."""
 
@@ -300,6 +308,9 @@ class MotorJoint(_Out):
     checks: dict[str, CheckOut] = Field(
         description="peak_torque_nm, cycle_rms_torque_nm, speed_rpm, torque_speed (share of the "
         "torque available at each speed, at most 1) and, with a power limit, power_w."
+    )
+    at_speed: SpeedPointOut | None = Field(
+        default=None, description="Where torque_speed is found: the instant taking the largest share."
     )
 
 

@@ -27,6 +27,7 @@ from app.contract.sizing import (
     PopulationJoint,
     PopulationRequest,
     PopulationResponse,
+    SpeedPointOut,
     SweepJoint,
     SweepRequest,
     SweepResponse,
@@ -42,7 +43,7 @@ from estimator.estimate.compute import Estimate, estimate, estimate_many
 from estimator.estimate.inputs import EstimateInput
 from estimator.estimate.rating import Rating
 from estimator.joints import JOINTS
-from estimator.sizing.duty import DutyCycle, Motor, check_motor, cycle, smallest_passing
+from estimator.sizing.duty import DutyCycle, Motor, SpeedPoint, check_motor, cycle, smallest_passing
 from estimator.sizing.population import Population, coverage, size
 
 
@@ -138,6 +139,14 @@ def _duty(d: DutyCycleIn) -> DutyCycle:
     return DutyCycle(d.rises_per_hour, d.standing_dwell_s, d.include_sit_down)
 
 
+def _speed_point(point: SpeedPoint | None) -> SpeedPointOut | None:
+    if point is None:
+        return None
+    return SpeedPointOut(
+        speed_rpm=point.speed_rpm, torque_nm=point.torque_nm, available_torque_nm=point.available_nm
+    )
+
+
 def motor_check(req: MotorCheckRequest) -> MotorCheckResponse:
     """Return every candidate against every joint of the patient's rise and duty cycle.
 
@@ -171,6 +180,7 @@ def motor_check(req: MotorCheckRequest) -> MotorCheckResponse:
                     j: MotorJoint(
                         passes=(check := check_motor(result, duty, m, j)).passes,
                         checks={k: CheckOut(**vars(c)) for k, c in check.checks.items()},
+                        at_speed=_speed_point(check.at_speed),
                     )
                     for j in JOINTS
                 },

@@ -12,7 +12,7 @@ import math
 from collections.abc import Mapping
 from typing import Final
 
-from app.contract.sizing import CheckOut, MotorJoint
+from app.contract.sizing import CheckOut, MotorJoint, SpeedPointOut
 
 #: Each criterion's sentence: what the motor gives, what the joint needs (motor-shaft values).
 SENTENCES: Final = {
@@ -20,6 +20,7 @@ SENTENCES: Final = {
     "cycle_rms_torque_nm": "gives {capacity} N·m continuous, needs {need} N·m (RMS over the cycle)",
     "speed_rpm": "reaches {capacity} rpm, needs {need} rpm",
     "torque_speed": "needs {need_percent} % of the torque it gives at speed (torque-speed line)",
+    "torque_at_speed": "gives {capacity} N·m at {speed} rpm, needs {need} N·m",
     "power_w": "gives {capacity} W, needs {need} W",
 }
 #: The fewest and most significant figures a verdict's numbers are shown to.
@@ -47,19 +48,33 @@ def _pair(need: float, capacity: float) -> tuple[str, str]:
     return (f"just over {shown[0]}" if need > capacity else f"just under {shown[0]}"), shown[1]
 
 
-def verdict(criterion: str, check: CheckOut) -> str:
-    """Return one criterion in words: "gives 2.5 N·m peak, needs 3.1 N·m"."""
+def verdict(criterion: str, check: CheckOut, at_speed: SpeedPointOut | None = None) -> str:
+    """Return one criterion in words: "gives 2.5 N·m peak, needs 3.1 N·m".
+
+    The torque-speed criterion is worded at ``at_speed``, the instant it is found, when given:
+    "gives 0.38 N·m at 5400 rpm, needs 1.22 N·m".
+    """
+    if criterion == "torque_speed" and at_speed is not None:
+        need, capacity = _pair(at_speed.torque_nm, at_speed.available_torque_nm)
+        speed = figures(at_speed.speed_rpm, FIGURES[0])
+        return SENTENCES["torque_at_speed"].format(need=need, capacity=capacity, speed=speed)
     need, capacity = _pair(check.need, check.capacity)
     percent, _ = _pair(100.0 * check.need, 100.0 * check.capacity)
     return SENTENCES[criterion].format(need=need, capacity=capacity, need_percent=percent)
 
 
 def closest(checks: Mapping[str, CheckOut]) -> str:
-    """Return the criterion closest to its limit (the least margin), the one a verdict words."""
-    return min(checks, key=lambda name: checks[name].margin_percent)
+    """Return the criterion closest to its limit (the least margin), the one a verdict words.
+
+    Past the top speed the motor gives no torque, so the torque-speed share is capped there:
+    when the speed check fails, it is the cause to name.
+    """
+    speed = checks.get("speed_rpm")
+    named = [c for c in checks if not (c == "torque_speed" and speed is not None and not speed.passes)]
+    return min(named, key=lambda name: checks[name].margin_percent)
 
 
 def criterion_verdict(joint: MotorJoint) -> str:
     """Return a motor's verdict at a joint without its pass or fail: "reaches 6000 rpm, needs 4210 rpm"."""
     name = closest(joint.checks)
-    return verdict(name, joint.checks[name])
+    return verdict(name, joint.checks[name], joint.at_speed)

@@ -220,6 +220,18 @@ def _check(need: float, capacity: float) -> Check:
 
 
 @dataclass(frozen=True)
+class SpeedPoint:
+    """The instant of the rise closest to the motor's torque-speed line (motor shaft)."""
+
+    #: Motor speed there. [rpm]
+    speed_rpm: float
+    #: Torque needed there, magnitude. [N*m]
+    torque_nm: float
+    #: Torque the motor gives at that speed (:func:`speed_limited_torque`). [N*m]
+    available_nm: float
+
+
+@dataclass(frozen=True)
 class MotorCheck:
     """A motor against one joint."""
 
@@ -229,6 +241,17 @@ class MotorCheck:
     checks: dict[str, Check]
     #: Every check passes.
     passes: bool
+    #: Where "torque_speed" is found: the instant that takes the largest share.
+    at_speed: SpeedPoint | None = None
+
+
+def closest_to_line(samples: ShaftSamples, motor: Motor) -> SpeedPoint:
+    """Return the instant of one rise's ``samples`` that takes the largest share of the torque-speed line."""
+    torque = np.abs(np.concatenate(samples.torque))
+    omega = np.concatenate(samples.omega)
+    k = int(np.argmax(speed_share(torque, omega, motor)))
+    available = speed_limited_torque(motor.peak_torque_nm, motor.max_speed_rpm, float(omega[k]))
+    return SpeedPoint(float(omega[k] * RPM_PER_RAD_S), float(torque[k]), float(available))
 
 
 def check_motor(result: Estimate, duty: DutyCycle, motor: Motor, joint: str) -> MotorCheck:
@@ -250,19 +273,17 @@ def check_motor(result: Estimate, duty: DutyCycle, motor: Motor, joint: str) -> 
     # which is minus the extensor (plantarflexor) sense of the reported moments.
     inertia = motor.rotor_inertia_kg_m2 * motor.gear_ratio
     dwells(result.scenario.duration_s, duty)  # refuses a cycle with no time to sit
-    needs = shaft_needs(
-        ShaftSamples(
-            torque=[m[:, j] * load - inertia * qdd[:, j] for _, m, _, qdd in phases],
-            omega=[np.abs(qd[:, j]) * motor.gear_ratio for _, _, qd, _ in phases],
-            time=[t for t, *_ in phases],
-            still=(np.asarray(stand[j] * load), np.asarray(seat[j] * load)),
-            duration_s=np.asarray(result.scenario.duration_s),
-        ),
-        motor,
-        duty,
+    samples = ShaftSamples(
+        torque=[m[:, j] * load - inertia * qdd[:, j] for _, m, _, qdd in phases],
+        omega=[np.abs(qd[:, j]) * motor.gear_ratio for _, _, qd, _ in phases],
+        time=[t for t, *_ in phases],
+        still=(np.asarray(stand[j] * load), np.asarray(seat[j] * load)),
+        duration_s=np.asarray(result.scenario.duration_s),
     )
+    needs = shaft_needs(samples, motor, duty)
     checks = {name: _check(float(needs[name]), cap) for name, cap in capacities(motor).items()}
-    return MotorCheck(checks=checks, passes=all(c.passes for c in checks.values()))
+    passes = all(c.passes for c in checks.values())
+    return MotorCheck(checks=checks, passes=passes, at_speed=closest_to_line(samples, motor))
 
 
 @dataclass(frozen=True)

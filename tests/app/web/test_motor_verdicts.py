@@ -4,11 +4,14 @@ from __future__ import annotations
 
 import re
 
+import pytest
 from bs4 import BeautifulSoup
 from fastapi.testclient import TestClient
 
-from app.contract.sizing import CheckOut, MotorJoint
+from app.contract.estimate import EstimateRequest
+from app.contract.sizing import CheckOut, DutyCycleIn, MotorCheckRequest, MotorIn, MotorJoint
 from app.main import app
+from app.service.sizing import motor_check
 from app.web.templating import TEMPLATES
 from app.web.verdicts import criterion_verdict, verdict
 
@@ -59,3 +62,44 @@ def test_no_page_prints_a_signed_zero() -> None:
     assert template.render(w=-0.2, m=-0.05) == "0 J, -0.20 J, -0.1"
     assert template.render(w=-0.0, m=-0.04) == "0 J, 0.00 J, 0.0"
     assert template.render(w=-12.0, m=10.0) == "-12 J, -12.00 J, 10.0"
+
+
+def test_a_torque_speed_fail_names_the_speed_and_both_torques() -> None:
+    # Fast enough at top speed, but too weak on its torque-speed line near it: the verdict
+    # names that instant's speed, what the motor gives there and what is needed.
+    patient = EstimateRequest.model_validate(
+        {"patient": {"body_mass_kg": 75, "height_m": 1.75, "sex": "male"}}
+    )
+    motor = MotorIn(
+        name="m", continuous_torque_nm=0.3, peak_torque_nm=2.5, max_speed_rpm=9000.0, gear_ratio=100.0
+    )
+    duty = DutyCycleIn(rises_per_hour=20, standing_dwell_s=30)
+    need_rpm = motor_check(MotorCheckRequest(request=patient, duty_cycle=duty, motors=[motor])).motors[0]
+    limited = motor.model_copy(
+        update={"max_speed_rpm": need_rpm.joints["knee"].checks["speed_rpm"].need * 1.05}
+    )
+    knee = (
+        motor_check(MotorCheckRequest(request=patient, duty_cycle=duty, motors=[limited]))
+        .motors[0]
+        .joints["knee"]
+    )
+    assert knee.checks["speed_rpm"].passes
+    assert not knee.checks["torque_speed"].passes
+    point = knee.at_speed
+    assert point is not None
+    # The share the check reports is the one at the instant named.
+    assert point.torque_nm / point.available_torque_nm == pytest.approx(
+        knee.checks["torque_speed"].need, rel=1e-9
+    )
+    assert point.torque_nm > point.available_torque_nm
+    worded = criterion_verdict(knee)
+    assert re.fullmatch(r"gives [\d.]+ N·m at \d+ rpm, needs [\d.]+ N·m", worded), worded
+
+
+def test_too_slow_a_motor_is_named_too_slow() -> None:
+    # Past its top speed a motor gives no torque: the verdict names the speed, not the share.
+    checks = {
+        "speed_rpm": CheckOut(need=3500.0, capacity=3000.0, margin_percent=-16.7, passes=False),
+        "torque_speed": CheckOut(need=1000.0, capacity=1.0, margin_percent=-99900.0, passes=False),
+    }
+    assert criterion_verdict(MotorJoint(passes=False, checks=checks)) == "reaches 3000 rpm, needs 3500 rpm"
