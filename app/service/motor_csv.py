@@ -148,34 +148,39 @@ def _gear_efficiency_problem(problem: FieldProblem) -> FieldProblem:
     return FieldProblem(field=problem.field, message=f"gear_efficiency must be {span} (or the fraction)")
 
 
-def _implausible(column: str, value: float) -> str:
-    """Return why ``value`` in ``column`` is none a motor has, or "" when it may be."""
-    if column == "max_speed_rpm" and value < MIN_MOTOR_SPEED_RPM:
-        return (
+def _implausible(values: Mapping[str, object]) -> dict[str, str]:
+    """Return, per column, why a row's value there is none a motor has (empty when all may be).
+
+    A speed of 0 or less is left to the contract's range, which says it plainly.
+    """
+    out = {}
+    speed, inertia = values.get("max_speed_rpm"), values.get("rotor_inertia_kg_m2")
+    if isinstance(speed, float) and 0.0 < speed < MIN_MOTOR_SPEED_RPM:
+        out["max_speed_rpm"] = (
             f"max_speed_rpm below {MIN_MOTOR_SPEED_RPM:g} rpm is no motor's top speed: give the "
             "motor shaft's speed, not the gearbox output's"
         )
-    if column == "rotor_inertia_kg_m2" and value > MAX_ROTOR_INERTIA_KG_M2:
-        return (
+    if isinstance(inertia, float) and inertia > MAX_ROTOR_INERTIA_KG_M2:
+        out["rotor_inertia_kg_m2"] = (
             f"rotor_inertia_kg_m2 over {MAX_ROTOR_INERTIA_KG_M2:g} kg*m^2 is no motor's rotor: "
             'in g*cm^2, name the unit in the header ("Rotor inertia (g*cm^2)")'
         )
-    return ""
+    return out
 
 
-def _quoted(problem: FieldProblem, cells: Mapping[str, str], where: str) -> FieldProblem:
-    """Return ``problem`` with the cells it refused quoted as the file has them."""
-    column = problem.field.removeprefix(f"{where}").removeprefix(".")
+def _quoted(field: str, message: str, cells: Mapping[str, str], where: str) -> FieldProblem:
+    """Return the problem at ``field`` with the cells it refused quoted as the file has them."""
+    column = field.removeprefix(where).removeprefix(".")
     if column in cells:
-        return FieldProblem(field=problem.field, message=f'{problem.message}, not "{cells[column]}"')
-    quoted = " and ".join(f'{c} "{cells.get(c, "")}"' for c in ("continuous_torque_nm", "peak_torque_nm"))
-    return FieldProblem(field=problem.field, message=f"{problem.message}: the row has {quoted}")
+        return FieldProblem(field=field, message=f'{message}; the cell reads "{cells[column]}"')
+    quoted = ", ".join(f'{c} "{cells.get(c, "")}"' for c in ("continuous_torque_nm", "peak_torque_nm"))
+    return FieldProblem(field=field, message=f"{message}; the row reads {quoted}")
 
 
 def _values(
     cells: Mapping[str, str], factors: Mapping[str, float], where: str, dialect: Dialect
 ) -> tuple[dict[str, object], list[FieldProblem]]:
-    """Return one row's values in the contract's units, and its cells that are no motor's."""
+    """Return one row's values in the contract's units, and its cells that are no numbers."""
     values: dict[str, object] = {"name": cells.get("name", "")}
     problems = []
     for column in MOTOR_COLUMNS[1:]:
@@ -186,9 +191,8 @@ def _values(
             value = grouped_number(text_value, dialect.decimal) * factors.get(column, 1.0)
         except ValueError:
             value = math.nan
-        fault = f"{column} must be a number" if not math.isfinite(value) else _implausible(column, value)
-        if fault:
-            problems.append(FieldProblem(field=f"{where}.{column}", message=f'{fault}, not "{text_value}"'))
+        if not math.isfinite(value):
+            problems.append(_quoted(f"{where}.{column}", f"{column} must be a number", cells, where))
         values[column] = gear_efficiency(value) if column == "gear_efficiency" else value
     return values, problems
 
@@ -200,13 +204,18 @@ def _motor_row(
     values, problems = _values(cells, factors, where, dialect)
     if problems:
         return None, problems
+    odd = _implausible(values)
+    problems = [_quoted(f"{where}.{c}", why, cells, where) for c, why in odd.items()]
     try:
-        return MotorIn.model_validate(values), []
+        motor = MotorIn.model_validate(values)
     except ValidationError as exc:
         errors = exc.errors(include_url=False, include_input=False)
         refused = field_problems(errors, model_schema(MotorIn), prefix=where, whole="the row")
         worded = [_gear_efficiency_problem(p) if p.field.endswith(".gear_efficiency") else p for p in refused]
-        return None, [_quoted(p, cells, where) for p in worded]
+        said = {f"{where}.{c}" for c in odd}  # the misreading is the better word for it
+        problems += [_quoted(p.field, p.message, cells, where) for p in worded if p.field not in said]
+        return None, problems
+    return (None, problems) if problems else (motor, [])
 
 
 def motors_from_csv(text: str) -> tuple[list[MotorIn], list[FieldProblem]]:

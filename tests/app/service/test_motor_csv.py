@@ -61,7 +61,8 @@ def test_a_header_naming_an_unknown_unit_is_refused_naming_it() -> None:
     ("row", "column", "quoted"),
     [
         ("EC45,0.3,2.5,40,100,", "max_speed_rpm", '"40"'),  # the gearbox output's speed
-        ("EC45,0.3,2.5,6000,100,181", "rotor_inertia_kg_m2", '"181"'),  # g*cm^2 as kg*m^2
+        ("EC45,0.3,2.5,6000,100,0.5", "rotor_inertia_kg_m2", '"0.5"'),  # in the contract's range
+        ("EC45,0.3,2.5,6000,100,181", "rotor_inertia_kg_m2", '"181"'),  # g*cm^2 as kg*m^2, over it
     ],
 )
 def test_values_no_motor_has_are_refused_quoting_the_cell(row: str, column: str, quoted: str) -> None:
@@ -70,6 +71,7 @@ def test_values_no_motor_has_are_refused_quoting_the_cell(row: str, column: str,
     assert [m.name for m in motors] == ["ok"]
     assert [p.field for p in problems] == [f"file.line_3.{column}"]
     assert quoted in problems[0].message
+    assert "no motor's" in problems[0].message
 
 
 def test_every_refusal_quotes_the_value_it_refused() -> None:
@@ -83,8 +85,11 @@ def test_every_refusal_quotes_the_value_it_refused() -> None:
         "file.line_5.gear_efficiency",
     ]
     messages = [p.message for p in problems]
-    assert '"lots"' in messages[0]
-    assert '"-1"' in messages[1]
-    assert 'continuous_torque_nm "0.5"' in messages[2]
-    assert 'peak_torque_nm "0.4"' in messages[2]
-    assert messages[3] == 'gear_efficiency must be from 5 to 100 % (or the fraction), not "3"'
+    assert messages[0] == 'peak_torque_nm must be a number; the cell reads "lots"'
+    assert messages[1].startswith("max_speed_rpm must be")
+    assert messages[1].endswith('; the cell reads "-1"')
+    assert messages[2] == (
+        "continuous_torque_nm must not exceed peak_torque_nm; "
+        'the row reads continuous_torque_nm "0.5", peak_torque_nm "0.4"'
+    )
+    assert messages[3] == 'gear_efficiency must be from 5 to 100 % (or the fraction); the cell reads "3"'

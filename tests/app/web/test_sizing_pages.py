@@ -257,7 +257,7 @@ def test_sizing_pages_refuse_in_the_products_words_and_the_pages_units() -> None
         assert _summary(page) == [message], field
     header = "name,continuous_torque_nm,peak_torque_nm,max_speed_rpm,gear_ratio,gear_efficiency\n"
     _, problems = motors_from_csv(header + "EC45,0.3,2.5,6000,100,3\n")
-    refused = 'gear_efficiency must be from 5 to 100 % (or the fraction), not "3"'
+    refused = 'gear_efficiency must be from 5 to 100 % (or the fraction); the cell reads "3"'
     assert [p.message for p in problems] == [refused]
 
 
