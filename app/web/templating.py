@@ -5,12 +5,12 @@ from __future__ import annotations
 import re
 from datetime import UTC, datetime
 from pathlib import Path
-from typing import Any, Final
+from typing import Any, Final, Literal
 
 from fastapi import Request, Response
 from fastapi.templating import Jinja2Templates
 from jinja2 import pass_context
-from jinja2.filters import do_format
+from jinja2.filters import do_format, do_round
 
 from estimator import __version__
 from estimator.body.anthropometry import ANTHROPOMETRIC_TABLES
@@ -47,7 +47,15 @@ def format_number(value: str, *args: Any, **kwargs: Any) -> str:
     return SIGNED_ZERO.sub("", do_format(value, *args, **kwargs))
 
 
+def round_number(
+    value: float, precision: int = 0, method: Literal["common", "ceil", "floor"] = "common"
+) -> float:
+    """Return Jinja's ``round`` filter's value, a zero unsigned: -0.04 to one place shows "0.0"."""
+    return do_round(value, precision, method) + 0.0  # IEEE 754: -0.0 + 0.0 is +0.0
+
+
 TEMPLATES.env.filters["format"] = format_number
+TEMPLATES.env.filters["round"] = round_number
 
 # JOINTS: the joints in order, for the templates to loop over rather than name.
 # The registries, so that pages name tables and trajectories as the domain does.

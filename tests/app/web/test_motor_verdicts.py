@@ -62,6 +62,8 @@ def test_no_page_prints_a_signed_zero() -> None:
     assert template.render(w=-0.2, m=-0.05) == "0 J, -0.20 J, -0.1"
     assert template.render(w=-0.0, m=-0.04) == "0 J, 0.00 J, 0.0"
     assert template.render(w=-12.0, m=10.0) == "-12 J, -12.00 J, 10.0"
+    rounded = TEMPLATES.env.from_string("{{ a|round(1) }}°, {{ b|round(1) }}°")
+    assert rounded.render(a=-0.04, b=-2.26) == "0.0°, -2.3°"
 
 
 def test_a_torque_speed_fail_names_the_speed_and_both_torques() -> None:
