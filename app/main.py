@@ -137,8 +137,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     def docs(request: Request) -> HTMLResponse:
         return TEMPLATES.TemplateResponse(request, "docs.html", {"version": __version__})
 
-    keys = editors.api_keys(settings.api_keys, app.state.editors)
-    api.include(app, keyed=bool(keys))
+    api.include(app, keyed=bool(settings.api_keys))  # editor keys count only beside API keys
     app.include_router(web_router)
     app.mount("/static", StaticFiles(directory=STATIC_DIR), name="static")
     if settings.cors_origins:
@@ -159,7 +158,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         max_body_bytes=settings.max_body_bytes,
         access_log=settings.access_log,
         media_types=posts,
-        api_keys=keys,
+        api_keys=editors.api_keys(settings.api_keys, app.state.editors),
         body_timeout_s=settings.body_timeout_s,
         upload_pages=UPLOAD_PAGES,
     )
