@@ -83,6 +83,8 @@ def _configure_access_log() -> None:
     ACCESS_LOG.setLevel(logging.INFO)
 
 
+#: The pages that take a file and refuse one over the body limit in words (the Guard lets it in).
+UPLOAD_PAGES: Final = ("/motors", "/recorded")
 #: Warmed at start-up: the default patients' kinds (law, envelopes), so no request pays for them.
 WARM_UP: Final = (EstimateInput(75.0, 1.75, "female"), EstimateInput(75.0, 1.75, "male"))
 
@@ -135,7 +137,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     def docs(request: Request) -> HTMLResponse:
         return TEMPLATES.TemplateResponse(request, "docs.html", {"version": __version__})
 
-    api.include(app)
+    api.include(app, keyed=bool(settings.api_keys))  # editor keys count only beside API keys
     app.include_router(web_router)
     app.mount("/static", StaticFiles(directory=STATIC_DIR), name="static")
     if settings.cors_origins:
@@ -158,6 +160,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         media_types=posts,
         api_keys=editors.api_keys(settings.api_keys, app.state.editors),
         body_timeout_s=settings.body_timeout_s,
+        upload_pages=UPLOAD_PAGES,
     )
     return app
 

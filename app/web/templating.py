@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
+import re
 from datetime import UTC, datetime
 from pathlib import Path
-from typing import Any, Final
+from typing import Any, Final, Literal
 
 from fastapi import Request, Response
 from fastapi.templating import Jinja2Templates
 from jinja2 import pass_context
+from jinja2.filters import do_format, do_round
 
 from estimator import __version__
 from estimator.body.anthropometry import ANTHROPOMETRIC_TABLES
@@ -31,6 +33,29 @@ def static_url(context: Any, path: str) -> str:
     """
     return f"{context['request'].scope.get('root_path', '')}/static/{path}"
 
+
+#: A minus before a number that rounded to zero ("-0", "-0.00"), not before "-0.05" or "10-0".
+SIGNED_ZERO: Final = re.compile(r"(?<![\w.])-(?=0(?:\.0*)?(?![\d.]))")
+
+
+def format_number(value: str, *args: Any, **kwargs: Any) -> str:
+    """Return Jinja's ``format`` filter's text without the sign of a zero: "0 J", never "-0 J".
+
+    A small negative (-0.2 J of work absorbed) printed with "%.0f" is "-0"; a reader takes the
+    sign for a direction the value does not have. Every page's ``|format`` goes through here.
+    """
+    return SIGNED_ZERO.sub("", do_format(value, *args, **kwargs))
+
+
+def round_number(
+    value: float, precision: int = 0, method: Literal["common", "ceil", "floor"] = "common"
+) -> float:
+    """Return Jinja's ``round`` filter's value, a zero unsigned: -0.04 to one place shows "0.0"."""
+    return do_round(value, precision, method) + 0.0  # IEEE 754: -0.0 + 0.0 is +0.0
+
+
+TEMPLATES.env.filters["format"] = format_number
+TEMPLATES.env.filters["round"] = round_number
 
 # JOINTS: the joints in order, for the templates to loop over rather than name.
 # The registries, so that pages name tables and trajectories as the domain does.

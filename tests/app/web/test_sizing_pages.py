@@ -42,8 +42,8 @@ def _cells(html: str) -> list[str]:
 
 
 def test_motor_verdicts_are_words() -> None:
-    # A motor short of power at the knee: the verdict says which criterion and by how much,
-    # in words, not a field name with a negative margin.
+    # A motor short of power at the knee: the verdict says which criterion, what the motor
+    # gives and what is needed, in words, not a field name with a negative margin.
     weak = client.post(f"/motors?{QUERY}", data={**MOTOR_FORM, "m_power": "20"})
     assert weak.status_code == 200
     cells = _cells(weak.text)
@@ -51,8 +51,8 @@ def test_motor_verdicts_are_words() -> None:
     for cell in cells:
         assert "_" not in cell
         assert "margin" not in cell
-        assert re.search(r"^(passes|fails): [a-z ()]+ \d+ % (short|to spare)$", cell), cell
-    assert any(re.search(r"^fails: power \d+ % short$", cell) for cell in cells), cells
+        assert re.search(r"^(passes|fails): [a-z]+ .*needs [\d.]+ ", cell), cell
+    assert any(re.search(r"^fails: gives 20 W, needs [\d.]+ W$", cell) for cell in cells), cells
 
 
 def test_gear_efficiency_in_per_cent_or_as_a_fraction_in_the_form_and_the_csv() -> None:
@@ -117,7 +117,8 @@ def test_the_pages_upload_limits_come_from_the_settings() -> None:
     motors = {"file": ("m.csv", header + "EC45,0.3,2.5,6000,100\n" * 5, "text/csv")}
     r = small.post(f"/motors?{QUERY}", data={"rises": "20", "stand": "30"}, files=motors)
     assert r.status_code == 422
-    assert [li.get_text() for li in _soup(r.text).select(".error-summary li")] == ["file: at most 5e-05 MB"]
+    refused = "The file is larger than this server takes (0.00005 MB): choose a shorter file."
+    assert [li.get_text() for li in _soup(r.text).select(".error-summary li")] == [refused]
     assert (
         client.post(f"/motors?{QUERY}", data={"rises": "20", "stand": "30"}, files=motors).status_code == 200
     )
@@ -256,7 +257,8 @@ def test_sizing_pages_refuse_in_the_products_words_and_the_pages_units() -> None
         assert _summary(page) == [message], field
     header = "name,continuous_torque_nm,peak_torque_nm,max_speed_rpm,gear_ratio,gear_efficiency\n"
     _, problems = motors_from_csv(header + "EC45,0.3,2.5,6000,100,3\n")
-    assert [p.message for p in problems] == ["gear_efficiency must be from 5 to 100 % (or the fraction)"]
+    refused = 'gear_efficiency must be from 5 to 100 % (or the fraction); the cell reads "3"'
+    assert [p.message for p in problems] == [refused]
 
 
 def _text(soup: BeautifulSoup, selector: str) -> str:
