@@ -294,6 +294,8 @@ class AnthropometricTable:
     short_label: str
     #: What an estimate with this table warns, per sex; a sex not named is not warned.
     caution: Mapping[str, str]
+    #: Who the table was measured on, in words for a caution ("young adult athletes").
+    population: str
 
 
 #: The segment tables by name; the first is the default. A new table is one entry here.
@@ -308,6 +310,8 @@ ANTHROPOMETRIC_TABLES: Final[Mapping[str, AnthropometricTable]] = {
             label="de Leva 1996 (J Biomech 29:1223), Table 4, sex-specific",
             short_label="de Leva 1996, sex-specific",
             caution={},
+            # de Leva 1996 adjusts Zatsiorsky's data: Moscow physical-education students.
+            population="young adult athletes",
         ),
         AnthropometricTable(
             name="winter_2009",
@@ -321,6 +325,7 @@ ANTHROPOMETRIC_TABLES: Final[Mapping[str, AnthropometricTable]] = {
                 "sex and may misstate a woman's segments: prefer de_leva_1996.",
                 "male": "Winter 2009 (Dempster) is one table measured on male cadavers; it ignores sex.",
             },
+            population="adults",
         ),
     )
 }

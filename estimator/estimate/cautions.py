@@ -15,6 +15,11 @@ from estimator.motion.trajectory import trajectory_kind
 CLOSED_FORM_WARNING: Final = 0.01
 #: Body-mass index outside which the response warns that the tables may not fit. [kg/m^2]
 BMI_RANGE: Final = (16.0, 40.0)
+#: The patients the tables were measured on: none shorter than this (children are), none with a
+#: body-mass index outside the range. Beyond them the tables' proportions are a guess, so the
+#: response says so first. [m], [kg/m^2]
+TABLE_MIN_HEIGHT_M: Final = 1.4
+TABLE_BMI_RANGE: Final = (15.0, 45.0)
 
 
 def collect(
@@ -36,17 +41,42 @@ def collect(
 def _patient(request: EstimateInput) -> list[str]:
     """Return what the table and the patient's build call for: the table's caution, the BMI."""
     out: list[str] = []
-    caution = anthropometric_table(request.anthropometry).caution.get(request.sex)
+    table = anthropometric_table(request.anthropometry)
+    bmi = request.body_mass_kg / request.height_m**2
+    outside = _outside_tables(request.height_m, bmi, table.population, table.summary)
+    if outside is not None:
+        out.append(outside)
+    caution = table.caution.get(request.sex)
     if caution is not None:
         out.append(caution)
-    bmi = request.body_mass_kg / request.height_m**2
-    if not BMI_RANGE[0] <= bmi <= BMI_RANGE[1]:
+    if outside is None and not BMI_RANGE[0] <= bmi <= BMI_RANGE[1]:
         out.append(
             f"Body-mass index {bmi:.0f} kg/m^2 is outside {BMI_RANGE[0]:.0f}-{BMI_RANGE[1]:.0f}: "
             "the anthropometric tables describe typical builds; measure and override the "
             "segment masses if you can."
         )
     return out
+
+
+def _outside_tables(height_m: float, bmi: float, population: str, table: str) -> str | None:
+    """Return the caution for a patient unlike anyone the table was measured on, None if alike.
+
+    A child or a very short adult (under :data:`TABLE_MIN_HEIGHT_M`) and a body-mass index
+    outside :data:`TABLE_BMI_RANGE` are beyond the tables (de Leva 1996: young adult athletes;
+    Winter 2009: adults), so every segment mass and length is uncertain.
+    """
+    if height_m < TABLE_MIN_HEIGHT_M:
+        who = f"shorter than {TABLE_MIN_HEIGHT_M:.2f} m (a child, or a very short adult)"
+    elif not TABLE_BMI_RANGE[0] <= bmi <= TABLE_BMI_RANGE[1]:
+        low, high = TABLE_BMI_RANGE
+        who = f"with a body-mass index of {bmi:.0f} kg/m^2 (outside {low:.0f}-{high:.0f})"
+    else:
+        return None
+    return (
+        f"Uncertain for this patient: the segment table ({table}) was measured on {population}, "
+        f"and this patient is {who}. Its segment masses, lengths and centres of mass may not fit, "
+        "so every torque here may be off. Measure the segments and enter them under Advanced if you can."
+    )
 
 
 def _closed_form(request: EstimateInput, law_error: float | None) -> list[str]:
