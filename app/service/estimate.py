@@ -26,6 +26,7 @@ from app.service.response import Document, respond, segments_document
 from estimator.body.anthropometry import table_body
 from estimator.device import Device, DevicePart
 from estimator.errors import InputError
+from estimator.estimate.cautions import no_patient_can_follow
 from estimator.estimate.closed_form import Governing
 from estimator.estimate.compute import Estimate, cross_check, estimate, estimate_many
 from estimator.estimate.inputs import Angles, EstimateInput, FootValues, SegmentValues
@@ -334,6 +335,8 @@ class PageResult:
     profile: Profile
     postures: dict[str, PostureGeometry]
     governing: dict[str, Governing]
+    #: No patient can follow the motion (its caution says why): the ratings are not to be read.
+    cannot_follow: bool = False
 
 
 def page(req: EstimateRequest) -> PageResult:
@@ -353,4 +356,5 @@ def page(req: EstimateRequest) -> PageResult:
             j: law.governing(j, r.body_mass_kg, r.height_m, r.phase1_duration_s, r.phase2_duration_s)
             for j in JOINTS
         },
+        cannot_follow=no_patient_can_follow(result.balance),
     )

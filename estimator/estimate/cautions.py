@@ -121,9 +121,17 @@ def _inputs(request: EstimateInput, scenario: Scenario) -> list[str]:
     return out
 
 
+def no_patient_can_follow(balance: Balance) -> bool:
+    """Return True when no patient, supported or not, can follow the motion: the floor would pull.
+
+    Its ratings answer a motion that cannot happen, so a page shows this caution in their place.
+    """
+    return balance.floor_pulls
+
+
 def _balance(request: EstimateInput, balance: Balance) -> list[str]:
     """Return whether a free-standing patient could follow the motion, and what pace would do."""
-    if balance.floor_pulls:
+    if no_patient_can_follow(balance):
         return [
             "This rise is too fast: the floor would have to pull the feet down. No patient can "
             "follow it; lengthen phase 2."

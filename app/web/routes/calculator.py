@@ -133,6 +133,7 @@ def result_context(
         "result": result.response,
         "request_model": estimate_request,
         "governing": result.governing,
+        "cannot_follow": result.cannot_follow,
         "moment_chart": charts.moment_chart(result.response, result.profile, rating),
         "posture_figure": charts.posture_figure(
             result.postures, balance.heel_m, balance.toe_m, (balance.cop_min_m, balance.cop_max_m)
