@@ -88,7 +88,7 @@ def validated(model: type[Model], value: Any, prefix: str = "", whole: str = "th
     try:
         return model.model_validate(value)
     except ValidationError as exc:
-        errors = exc.errors(include_url=False, include_input=False)
+        errors = exc.errors(include_url=False)  # the input: a height in cm is named as one
         problems = field_problems(errors, model_schema(model), prefix=prefix, whole=whole)
         raise ProblemError(invalid(problems)) from None
 

@@ -205,7 +205,7 @@ def _words(err: Mapping[str, Any], schema: Mapping[str, Any], fallback: str) -> 
         if kind in BOUNDS and _is_fraction(name, schema, node):
             return f"{name} is a fraction {span} ({FRACTION_EXAMPLE})"
         if kind in BOUNDS:
-            return f"{name} must be {span}"
+            return f"{name} must be {span}{_centimetres(name, err.get('input'), schema, node)}"
         what = "a whole number" if kind.startswith("int") else "a number"
         fraction = f", a fraction ({FRACTION_EXAMPLE})" if _is_fraction(name, schema, node) else ""
         refused = " (NaN and infinities are refused)" if kind == "finite_number" else ""
@@ -228,6 +228,20 @@ def _words(err: Mapping[str, Any], schema: Mapping[str, Any], fallback: str) -> 
         return f"{name}: {own}" if loc and isinstance(loc[-1], str) and name not in own else own
     described = _keyword(schema, node, "description")
     return f"{name} is not valid here{f' ({described})' if described else ''}"
+
+
+#: Said after a height in metres that reads as centimetres (issue 29).
+HEIGHT_IN_CENTIMETRES: Final = "{typed} m is not a height; in metres {metres} — did you send centimetres?"
+
+
+def _centimetres(name: str, value: Any, schema: Mapping[str, Any], node: Mapping[str, Any]) -> str:
+    """Return the hint for a height in metres sent in centimetres ("; 175 m is not ..."), else ""."""
+    low, high = _keyword(schema, node, "minimum"), _keyword(schema, node, "maximum")
+    if name != "height_m" or not isinstance(value, int | float) or low is None or high is None:
+        return ""
+    if not (value > high and low <= value / 100 <= high):
+        return ""
+    return "; " + HEIGHT_IN_CENTIMETRES.format(typed=plain_number(value), metres=plain_number(value / 100))
 
 
 def not_json(exc: json.JSONDecodeError, what: str = "The body") -> str:

@@ -20,8 +20,9 @@ import annotated_types
 from pydantic import BaseModel, ValidationError
 
 from app.contract.device import DeviceIn
-from app.contract.estimate import EstimateRequest
+from app.contract.estimate import HEIGHT_LIMITS_M, EstimateRequest
 from app.contract.words import model_schema, page_message
+from app.web import slips
 from app.web.device_form import device_field, device_request
 from app.web.form_fields import (
     BY_NAME,
@@ -103,8 +104,14 @@ def read(query: Mapping[str, str]) -> Form:
     for name, allowed in CHOICES.items():
         if values[name] not in allowed:
             values[name] = allowed[0]
+    for name in ASKED:
+        values[slips.sure(name)] = str(query.get(slips.sure(name), "")).strip()
     values["submitted"] = "1" if "mass" in query else ""
     return Form(values)
+
+
+#: Per-cent fields a fraction is easily typed in: 0.3 asks whether 30 % was meant.
+ASKED: Final = ("assist", "eff")
 
 
 @dataclass(frozen=True)
@@ -214,6 +221,23 @@ def page_number(text: str, noun: str, name: str, errors: dict[str, str]) -> floa
     return value
 
 
+def _within(path: str, x: float) -> bool:
+    """Return True when the contract takes ``x`` (in its own unit) for ``path``."""
+    lo, hi = _limits(path)
+    above = lo is None or x > lo.value or (lo.inclusive and x == lo.value)
+    below = hi is None or x < hi.value or (hi.inclusive and x == hi.value)
+    return above and below
+
+
+def _asked_percent(form: Form, name: str, value: float) -> bool:
+    """Return True when per-cent field ``name`` looks typed as a fraction: then it is asked about."""
+    path = BY_NAME[name].path
+    question = slips.percent(name, noun(name), value, form.values, lambda x: _within(path, x / 100.0))
+    if question is not None:
+        form.refuse(name, question)
+    return question is not None
+
+
 def _height_m(form: Form) -> float | None:
     if form.values["height_unit"] == "ftin":
         feet, inches = form.number("height_ft"), form.number("height_in")
@@ -227,7 +251,12 @@ def _height_m(form: Form) -> float | None:
     if value is None:
         form.refuse("height", "Enter the height.")
         return None
-    return value * (0.01 if form.values["height_unit"] == "cm" else 1.0)
+    unit = form.values["height_unit"]
+    question = slips.height("height", value, unit, form.values["height"], HEIGHT_LIMITS_M)
+    if question is not None:
+        form.refuse("height", question)
+        return None
+    return value * (0.01 if unit == "cm" else 1.0)
 
 
 def _put(target: dict[str, Any], path: str, value: float | str) -> None:
@@ -273,6 +302,8 @@ def _data(form: Form) -> dict[str, Any]:
         if f.name in ("t1", "t2") and v["pace"] != "custom":
             continue
         value = form.number(f.name)  # empty: the contract's default, as the hints say
+        if value is not None and f.name in ASKED and _asked_percent(form, f.name, value):
+            continue
         if value is not None:
             _put(request, f.path, value / 100.0 if f.name in PERCENT else value)
     device = device_request(form)

@@ -5,6 +5,7 @@ from __future__ import annotations
 from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any, Final
+from urllib.parse import urlencode
 
 from fastapi import Request, Response
 from fastapi.templating import Jinja2Templates
@@ -32,10 +33,27 @@ def static_url(context: Any, path: str) -> str:
     return f"{context['request'].scope.get('root_path', '')}/static/{path}"
 
 
+@pass_context
+def answer_url(context: Any, name: str, value: str) -> str:
+    """Return this page's address with form field ``name`` set to ``value``: an answer's link.
+
+    The query is kept (a page's own fields and the patient's); a posted form's values, which
+    the query does not hold, are added to it, so the answer sends the form again as a GET.
+    """
+    request = context["request"]
+    items = [(k, v) for k, v in request.query_params.multi_items() if k != name]
+    form = context.get("form")
+    if request.method == "POST" and form is not None:
+        known = {k for k, _ in items} | {name, "submitted"}
+        items += [(k, v) for k, v in form.values.items() if isinstance(v, str) and v and k not in known]
+    return f"{request.scope.get('root_path', '')}{request.url.path}?{urlencode([*items, (name, value)])}"
+
+
 # JOINTS: the joints in order, for the templates to loop over rather than name.
 # The registries, so that pages name tables and trajectories as the domain does.
 TEMPLATES.env.globals.update(
     static_url=static_url,
+    answer_url=answer_url,
     JOINTS=JOINTS,
     anthropometric_tables=ANTHROPOMETRIC_TABLES,
     trajectory_kinds=TRAJECTORY_KINDS,

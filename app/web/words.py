@@ -111,3 +111,13 @@ def joint_row(joint: str, what: str) -> str:
 def part_row(label: str, n: int) -> str:
     """Return a part's row label, numbered from the second part on the same segment."""
     return label if n == 1 else f"{label} (part {n})"
+
+
+# A value that looks typed in another unit: the question a page asks before it computes.
+PERCENT_QUESTION: Final = (
+    "Did you mean {suggested} %? {noun} is in per cent: {typed} % is less than a hundredth."
+)
+HEIGHT_QUESTION: Final = "Did you mean {metres} m ({centimetres} cm)? {typed} {unit} is not a height."
+#: The answers offered beside the question: the value suggested, or the value as typed.
+YES: Final = "Yes, {value} {unit}"
+NO: Final = "No, {value} {unit} is right"

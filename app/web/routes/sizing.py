@@ -24,7 +24,7 @@ from app.contract.sizing import (
 from app.contract.words import model_schema, page_message
 from app.heavy import turn
 from app.service.sizing import population, sweep
-from app.web import forms, sizing_charts
+from app.web import forms, sizing_charts, slips
 from app.web.device_form import SECTION_FIELDS, section_context
 from app.web.form_fields import PACE_LABELS, PACES, PHASE1_SHARE
 from app.web.templating import page_context, render
@@ -136,6 +136,8 @@ def _population_request(
     capacity = {j: number(f"cap_{j}") for j in JOINTS}
     if any(v is not None for v in capacity.values()):
         body["coverage"] = {j: v for j, v in capacity.items() if v is not None}
+    for question in _questions(values, body):
+        errors.setdefault(question.name, question)
     device = forms.device_in(worn)
     errors.update(worn.errors)
     if errors:
@@ -159,6 +161,19 @@ def _population_request(
                 message = page_message(err, schema, POPULATION_NOUNS[name], scale, unit)
             errors.setdefault(name, message)
         return None
+
+
+def _questions(values: dict[str, Any], body: dict[str, Any]) -> list[slips.Question]:
+    """Return the questions the page asks before it computes: an assist or a height in another unit."""
+    assist = body["rating"].get("assist_fraction")
+    noun = POPULATION_NOUNS["assist"]
+    asked = [None if assist is None else slips.percent("assist", noun, 100 * assist, values, lambda x: x > 0)]
+    for end in ("min", "max"):
+        height = body["height_m"][end]
+        if height is not None:
+            name = f"height_{end}"
+            asked.append(slips.height(name, 100.0 * height, "cm", str(values[name]), HEIGHT_LIMITS_M))
+    return [q for q in asked if q is not None]
 
 
 def _population_field(loc: tuple[str, ...]) -> str:
@@ -200,7 +215,7 @@ async def population_page(request: Request) -> Response:
     q = request.query_params
     submitted = "mass_min" in q
     values: dict[str, Any] = {name: q.get(name, default) for name, default in POPULATION_DEFAULTS.items()}
-    for name in ("assist", "sf", *(f"cap_{j}" for j in JOINTS)):
+    for name in ("assist", "sure_assist", "sf", *(f"cap_{j}" for j in JOINTS)):
         values[name] = q.get(name, "")
     values["sexes"] = [s for s in q.getlist("sex") if s in ("female", "male")] or (
         [] if submitted else ["female", "male"]

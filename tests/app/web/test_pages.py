@@ -256,7 +256,11 @@ def test_a_range_message_says_what_the_rule_allows() -> None:
     message = _errors({**DEFAULT_QUERY, "assist": "0"})["assist"]
     assert "from 0" not in message
     assert message == "Enter the assist level above 0 and at most 100 %."
-    assert client.get("/", params={**DEFAULT_QUERY, "assist": "0.01"}).status_code == 200
+    # 0.01 % is taken once confirmed: unconfirmed, it asks whether 1 % was meant (issue 29).
+    assert client.get("/", params={**DEFAULT_QUERY, "assist": "0.01"}).status_code == 422
+    assert (
+        client.get("/", params={**DEFAULT_QUERY, "assist": "0.01", "sure_assist": "0.01"}).status_code == 200
+    )
 
 
 def test_a_range_limit_is_written_as_a_plain_number() -> None:
