@@ -62,6 +62,9 @@ def _same(earlier: Any, now: Any, where: str) -> None:
 #: The balance warning's advice changed with the balanced rise (it now names the pace that
 #: would be balanced); what it reports up to there is as before.
 BALANCE_ADVICE = "(armrests, a frame or the device itself)"
+#: A patient unlike the tables' population is now told so first (issue 29): the child and the
+#: heaviest patient of the earlier answers.
+OUTSIDE_TABLES = "Uncertain for this patient"
 
 
 @pytest.mark.parametrize("answer", ANSWERS["estimates"], ids=lambda a: json.dumps(a["request"])[:90])
@@ -69,6 +72,9 @@ def test_joint_minimum_jerk_gives_the_earlier_answers(answer: dict[str, Any]) ->
     now = run(_joint_space(answer["request"])).model_dump(mode="json")
     earlier = dict(answer["response"])
     warnings, now_warnings = earlier.pop("warnings"), now.pop("warnings")
+    if now_warnings and now_warnings[0].startswith(OUTSIDE_TABLES):  # issue 29: said first, and
+        now_warnings = now_warnings[1:]  # in place of the body-mass index caution it goes beyond
+        warnings = [w for w in warnings if not w.startswith("Body-mass index")]
     _same(earlier, now, "response")
     assert now["model"]["trajectory"] == "joint_minimum_jerk"
     assert len(now_warnings) == len(warnings)
