@@ -136,8 +136,7 @@ def _population_request(
     capacity = {j: number(f"cap_{j}") for j in JOINTS}
     if any(v is not None for v in capacity.values()):
         body["coverage"] = {j: v for j, v in capacity.items() if v is not None}
-    for question in _questions(values, body):
-        errors.setdefault(question.name, question)
+    errors.update({q.name: q for q in _questions(values, body) if q.name not in errors})
     device = forms.device_in(worn)
     errors.update(worn.errors)
     if errors:
