@@ -121,3 +121,13 @@ def file_too_large(limit_bytes: int, whole_form: bool = False) -> str:
     if whole_form:
         return f"The upload is larger than this server takes in one form ({size}): choose a shorter file."
     return f"The file is larger than this server takes ({size}): choose a shorter file."
+
+
+# A value that looks typed in another unit: the question a page asks before it computes.
+PERCENT_QUESTION: Final = (
+    "Did you mean {suggested} %? {noun} is in per cent: {typed} % is less than a hundredth."
+)
+HEIGHT_QUESTION: Final = "Did you mean {metres} m ({centimetres} cm)? {typed} {unit} is not a height."
+#: The answers offered beside the question: the value suggested, or the value as typed.
+YES: Final = "Yes, {value} {unit}"
+NO: Final = "No, {value} {unit} is right"
