@@ -7,9 +7,11 @@ before the body is looked at. A change names the version it was made on with ``I
 
 from __future__ import annotations
 
-from typing import Annotated, Any, Final
+from collections.abc import Callable
+from typing import Annotated, Any, Final, TypeVar
 
 from fastapi import APIRouter, Depends, Header, Path, Query, Request, Response
+from fastapi.types import DecoratedCallable
 
 from app.api.responses import component, problem
 from app.contract.profiles import (
@@ -72,8 +74,26 @@ CHANGE_PROBLEMS: Final[dict[int | str, dict[str, Any]]] = {
 }
 
 
-def _versioned(response: Response, answer: DeviceProfileOut | DeviceProfileVersionOut) -> None:
+Versioned = TypeVar("Versioned", DeviceProfileOut, DeviceProfileVersionOut)
+
+
+def _versioned(response: Response, answer: Versioned) -> Versioned:
+    """Return ``answer``, its version's ETag set in the headers of ``response``."""
     response.headers["ETag"] = profiles.etag(answer.id, answer.version)
+    return answer
+
+
+def _one_profile(
+    method: str, summary: str, answered: str, problems: dict[int | str, dict[str, Any]]
+) -> Callable[[DecoratedCallable], DecoratedCallable]:
+    """Route ``method`` of ``/devices/{profile_id}``: it answers the profile at a version, with its ETag."""
+    return router.api_route(
+        "/devices/{profile_id}",
+        methods=[method],
+        response_model=DeviceProfileOut,
+        summary=summary,
+        responses={200: {"description": answered, "headers": _ETAG}, **problems},
+    )
 
 
 @router.post(
@@ -93,8 +113,7 @@ def create_profile(
     """Return the new profile at version 1; its Location and ETag in the headers."""
     answer = profiles.create(store, body, made_by)
     response.headers["Location"] = profiles.location(answer.id)
-    _versioned(response, answer)
-    return answer
+    return _versioned(response, answer)
 
 
 @router.get("/devices", response_model=DeviceProfileList, summary="The device profiles")
@@ -138,25 +157,13 @@ def import_profiles(
     return device_backup.imported(store, body)
 
 
-@router.get(
-    "/devices/{profile_id}",
-    response_model=DeviceProfileOut,
-    summary="A device profile at its current version",
-    responses={200: {"description": "The profile.", "headers": _ETAG}, 404: NOT_FOUND},
-)
+@_one_profile("GET", "A device profile at its current version", "The profile.", {404: NOT_FOUND})
 def read_profile(profile_id: ProfileId, store: StoreDep, response: Response) -> DeviceProfileOut:
     """Return the profile at its current version (retired ones too), its ETag in the headers."""
-    answer = profiles.read(store, profile_id)
-    _versioned(response, answer)
-    return answer
+    return _versioned(response, profiles.read(store, profile_id))
 
 
-@router.put(
-    "/devices/{profile_id}",
-    response_model=DeviceProfileOut,
-    summary="Change a device profile: a new version",
-    responses={200: {"description": "Changed: the new version.", "headers": _ETAG}, **CHANGE_PROBLEMS},
-)
+@_one_profile("PUT", "Change a device profile: a new version", "Changed: the new version.", CHANGE_PROBLEMS)
 def change_profile(
     made_by: Editor,
     profile_id: ProfileId,
@@ -166,24 +173,15 @@ def change_profile(
     if_match: IfMatch = None,
 ) -> DeviceProfileOut:
     """Return the profile at its new version; If-Match must carry the ETag of the current one."""
-    answer = profiles.change(store, profile_id, if_match, body, made_by)
-    _versioned(response, answer)
-    return answer
+    return _versioned(response, profiles.change(store, profile_id, if_match, body, made_by))
 
 
-@router.delete(
-    "/devices/{profile_id}",
-    response_model=DeviceProfileOut,
-    summary="Retire a device profile (its versions are kept)",
-    responses={200: {"description": "Retired.", "headers": _ETAG}, **CHANGE_PROBLEMS},
-)
+@_one_profile("DELETE", "Retire a device profile (its versions are kept)", "Retired.", CHANGE_PROBLEMS)
 def retire_profile(
     made_by: Editor, profile_id: ProfileId, store: StoreDep, response: Response, if_match: IfMatch = None
 ) -> DeviceProfileOut:
     """Return the profile retired by a new version; If-Match, if sent, must name the current version."""
-    answer = profiles.retire(store, profile_id, if_match, made_by)
-    _versioned(response, answer)
-    return answer
+    return _versioned(response, profiles.retire(store, profile_id, if_match, made_by))
 
 
 @router.get(
@@ -210,6 +208,4 @@ def read_version(
     response: Response,
 ) -> DeviceProfileVersionOut:
     """Return that version of the profile as it was made."""
-    answer = profiles.version(store, profile_id, number)
-    _versioned(response, answer)
-    return answer
+    return _versioned(response, profiles.version(store, profile_id, number))
