@@ -1,4 +1,4 @@
-"""What the device profile tests share: a profile to send, and a client of an app on a given database."""
+"""What the device profile tests share: a profile to send, a client of an app on a database, a refusal."""
 
 from __future__ import annotations
 
@@ -7,9 +7,11 @@ from contextlib import contextmanager
 from typing import Any
 
 from fastapi.testclient import TestClient
+from httpx2 import Response
 
 from app.main import create_app
 from app.settings import Settings
+from tests.app.api.test_api_words import assert_own_words
 from tests.app.api.test_device_api import EXOSKELETON
 
 #: A harmonic-drive knee actuator as data sheets give it (motor-shaft values).
@@ -45,3 +47,13 @@ def client_on(
     app = create_app(Settings(access_log=False, database_url=database_url, **settings))
     with TestClient(app, client=address, raise_server_exceptions=False) as client:
         yield client
+
+
+def refused(r: Response, status: int, field: str) -> dict[str, Any]:
+    """Return the problem of ``r``, refused with ``status`` naming ``field`` alone, in our own words."""
+    assert r.status_code == status, r.text
+    assert r.headers["content-type"] == "application/problem+json"
+    problem: dict[str, Any] = r.json()
+    assert [e["field"] for e in problem["errors"]] == [field], problem
+    assert_own_words(problem)
+    return problem

@@ -13,8 +13,7 @@ import pytest
 from fastapi.testclient import TestClient
 from httpx2 import Response
 
-from tests.app.api.device_profiles import DEVICES, MOTOR, PROFILE, client_on, profile
-from tests.app.api.test_api_words import assert_own_words
+from tests.app.api.device_profiles import DEVICES, MOTOR, PROFILE, client_on, profile, refused
 from tests.databases import BACKENDS, fresh_database
 
 
@@ -39,15 +38,6 @@ def _created(client: TestClient, body: dict[str, Any] = PROFILE) -> Response:
     return r
 
 
-def _refused(r: Response, status: int, field: str) -> dict[str, Any]:
-    assert r.status_code == status, r.text
-    assert r.headers["content-type"] == "application/problem+json"
-    problem: dict[str, Any] = r.json()
-    assert [e["field"] for e in problem["errors"]] == [field], problem
-    assert_own_words(problem)
-    return problem
-
-
 def test_a_new_profile_answers_where_it_is_and_its_etag(client: TestClient) -> None:
     r = _created(client, profile(name="  Clinic exoskeleton 1 "))
     made = r.json()
@@ -70,19 +60,19 @@ def test_a_new_profile_answers_where_it_is_and_its_etag(client: TestClient) -> N
 def test_a_change_needs_the_current_etag(client: TestClient) -> None:
     made = _created(client)
     where, tag = made.headers["location"], made.headers["etag"]
-    _refused(client.put(where, json=profile(notes="new strap")), 428, "If-Match")
-    _refused(client.put(where, json=profile(notes="new strap"), headers={"If-Match": "*"}), 428, "If-Match")
+    refused(client.put(where, json=profile(notes="new strap")), 428, "If-Match")
+    refused(client.put(where, json=profile(notes="new strap"), headers={"If-Match": "*"}), 428, "If-Match")
     changed = client.put(where, json=profile(notes="new strap"), headers={"If-Match": tag})
     assert changed.status_code == 200, changed.text
     assert changed.json()["version"] == 2
     assert changed.headers["etag"] != tag
     assert changed.json()["created_at"] == made.json()["created_at"] < changed.json()["updated_at"]
     stale = client.put(where, json=profile(notes="lost?"), headers={"If-Match": tag})
-    problem = _refused(stale, 412, "If-Match")
+    problem = refused(stale, 412, "If-Match")
     assert "version 2" in problem["detail"]
     assert "version 1" in problem["detail"]
     assert stale.headers["etag"] == changed.headers["etag"]  # what to read next
-    _refused(client.put(where, json=PROFILE, headers={"If-Match": f"W/{tag}"}), 412, "If-Match")
+    refused(client.put(where, json=PROFILE, headers={"If-Match": f"W/{tag}"}), 412, "If-Match")
     assert client.get(where).json()["notes"] == "new strap"
 
 
@@ -102,7 +92,7 @@ def test_every_version_stays_readable(client: TestClient) -> None:
     first = client.get(f"{where}/versions/1")
     assert first.json() == versions[0]
     assert first.headers["etag"] == made.headers["etag"]
-    _refused(client.get(f"{where}/versions/4"), 404, "version")
+    refused(client.get(f"{where}/versions/4"), 404, "version")
     assert client.get(where).json()["retired_at"] == retired.json()["updated_at"]
 
 
@@ -116,13 +106,13 @@ def test_retired_profiles_are_listed_when_asked_and_free_their_name(client: Test
     assert _created(client, profile(name="B exo")).json()["id"] != a["id"]
     where = f"{DEVICES}/{a['id']}"
     tag = client.get(where).headers["etag"]
-    _refused(client.put(where, json=profile(name="C"), headers={"If-Match": tag}), 409, "id")
+    refused(client.put(where, json=profile(name="C"), headers={"If-Match": tag}), 409, "id")
     assert client.delete(where).json()["version"] == 2  # retiring again adds no version
 
 
 def test_a_live_name_is_taken_once(client: TestClient) -> None:
     first = _created(client).json()
-    problem = _refused(client.post(DEVICES, json=profile(name="clinic  EXOSKELETON 1")), 409, "name")
+    problem = refused(client.post(DEVICES, json=profile(name="clinic  EXOSKELETON 1")), 409, "name")
     assert first["id"] in problem["errors"][0]["message"]
     other = _created(client, profile(name="Other"))
     clash = client.put(
@@ -130,7 +120,7 @@ def test_a_live_name_is_taken_once(client: TestClient) -> None:
         json=profile(name=PROFILE["name"]),
         headers={"If-Match": other.headers["etag"]},
     )
-    _refused(clash, 409, "name")
+    refused(clash, 409, "name")
 
 
 def test_unknown_profiles_are_not_found(client: TestClient) -> None:
@@ -139,11 +129,11 @@ def test_unknown_profiles_are_not_found(client: TestClient) -> None:
         "5b1a3c7e-0000-4000-8000-000000000000",
         "5b1a3c7e-0000-4000-8000-000000000000/versions",
     ):
-        _refused(client.get(f"{DEVICES}/{path}"), 404, "id")
+        refused(client.get(f"{DEVICES}/{path}"), 404, "id")
     unknown = f"{DEVICES}/5b1a3c7e-0000-4000-8000-000000000000"
     tag = '"5b1a3c7e-0000-4000-8000-000000000000.1"'
-    _refused(client.put(unknown, json=PROFILE, headers={"If-Match": tag}), 404, "id")
-    _refused(client.delete(unknown), 404, "id")
+    refused(client.put(unknown, json=PROFILE, headers={"If-Match": tag}), 404, "id")
+    refused(client.delete(unknown), 404, "id")
 
 
 TOO_SMALL: dict[str, Any] = {
@@ -178,13 +168,13 @@ REFUSED = [
 def test_bad_input_is_refused_naming_its_field(
     refusing: TestClient, body: dict[str, Any], field: str
 ) -> None:
-    _refused(refusing.post(DEVICES, json=body), 422, field)
+    refused(refusing.post(DEVICES, json=body), 422, field)
     assert refusing.get(DEVICES).json()["profiles"] == []  # nothing stored
 
 
 def test_a_motor_below_the_bounds_says_what_it_gives_at_the_joint(refusing: TestClient) -> None:
     body = profile(actuators={"knee": {"motor": TOO_SMALL}})
-    problem = _refused(refusing.post(DEVICES, json=body), 422, "actuators.knee.motor.peak_torque_nm")
+    problem = refused(refusing.post(DEVICES, json=body), 422, "actuators.knee.motor.peak_torque_nm")
     assert "0.045 N·m at the knee" in problem["errors"][0]["message"]  # 0.001 x 50 x 0.9
     assert "mN·m" in problem["errors"][0]["message"]
 
@@ -193,5 +183,5 @@ def test_a_change_is_refused_as_a_new_profile_is(client: TestClient) -> None:
     made = _created(client)
     body = profile(actuators={"knee": {"motor": TOO_SMALL}})
     changed = client.put(made.headers["location"], json=body, headers={"If-Match": made.headers["etag"]})
-    _refused(changed, 422, "actuators.knee.motor.peak_torque_nm")
+    refused(changed, 422, "actuators.knee.motor.peak_torque_nm")
     assert client.get(made.headers["location"]).json()["version"] == 1

@@ -21,8 +21,7 @@ from estimator.device import Device, DevicePart
 from estimator.estimate.inputs import EstimateInput
 from estimator.fit import DeviceProfile, JointActuators, fit
 from estimator.sizing.duty import DutyCycle, Motor
-from tests.app.api.device_profiles import DEVICES, client_on
-from tests.app.api.test_api_words import assert_own_words
+from tests.app.api.device_profiles import DEVICES, client_on, refused
 from tests.app.fit_profile import DRIVE, KNEE_HIP, MAN, weak
 from tests.databases import BACKENDS, fresh_database
 
@@ -63,15 +62,6 @@ def _fit(client: TestClient, profile_id: str, body: dict[str, Any] = FIT, **para
     assert r.status_code == 200, r.text
     answer: dict[str, Any] = r.json()
     return answer
-
-
-def _refused(r: Any, status: int, field: str) -> dict[str, Any]:
-    assert r.status_code == status, r.text
-    assert r.headers["content-type"] == "application/problem+json"
-    problem: dict[str, Any] = r.json()
-    assert [e["field"] for e in problem["errors"]] == [field], problem
-    assert_own_words(problem)
-    return problem
 
 
 def _domain_fit() -> Any:
@@ -195,19 +185,19 @@ def test_an_earlier_version_is_fitted_when_asked_for(client: TestClient) -> None
 
 
 def test_unknown_profiles_and_versions_are_404_naming_them(shared: TestClient) -> None:
-    _refused(shared.post(f"{DEVICES}/{UNKNOWN}/fit", json=FIT), 404, "id")
-    _refused(shared.post(f"{DEVICES}/not-an-id/fit", json=FIT), 404, "id")
+    refused(shared.post(f"{DEVICES}/{UNKNOWN}/fit", json=FIT), 404, "id")
+    refused(shared.post(f"{DEVICES}/not-an-id/fit", json=FIT), 404, "id")
     profile_id = _stored(shared)
-    _refused(shared.post(f"{DEVICES}/{profile_id}/fit", json=FIT, params={"version": 9}), 404, "version")
-    _refused(shared.post(f"{DEVICES}/{profile_id}/fit", json=FIT, params={"version": 0}), 422, "version")
+    refused(shared.post(f"{DEVICES}/{profile_id}/fit", json=FIT, params={"version": 9}), 404, "version")
+    refused(shared.post(f"{DEVICES}/{profile_id}/fit", json=FIT, params={"version": 0}), 422, "version")
 
 
 def test_a_retired_profile_is_not_fitted(shared: TestClient) -> None:
     profile_id = _stored(shared)
     assert shared.delete(f"{DEVICES}/{profile_id}").status_code == 200
-    problem = _refused(shared.post(f"{DEVICES}/{profile_id}/fit", json=FIT), 409, "id")
+    problem = refused(shared.post(f"{DEVICES}/{profile_id}/fit", json=FIT), 409, "id")
     assert "retired" in problem["errors"][0]["message"]
-    _refused(shared.post(f"{DEVICES}/{profile_id}/fit", json=FIT, params={"version": 1}), 409, "id")
+    refused(shared.post(f"{DEVICES}/{profile_id}/fit", json=FIT, params={"version": 1}), 409, "id")
 
 
 @pytest.mark.parametrize(
@@ -228,7 +218,7 @@ def test_a_retired_profile_is_not_fitted(shared: TestClient) -> None:
 def test_bad_input_is_refused_naming_the_field(
     shared: TestClient, shared_id: str, body: dict[str, Any], field: str
 ) -> None:
-    _refused(shared.post(f"{DEVICES}/{shared_id}/fit", json=body), 422, field)
+    refused(shared.post(f"{DEVICES}/{shared_id}/fit", json=body), 422, field)
 
 
 @pytest.mark.parametrize("rate", [100.0, 500.0, 1000.0])
@@ -255,7 +245,7 @@ def test_the_setpoints_csv_has_a_row_every_controller_period(shared: TestClient,
 
 def test_the_csv_is_refused_as_json_would_be(shared: TestClient) -> None:
     r = shared.post(f"{DEVICES}/{UNKNOWN}/fit", json=FIT, headers={"Accept": "text/csv"})
-    _refused(r, 404, "id")
+    refused(r, 404, "id")
     r = shared.post(f"{DEVICES}/{UNKNOWN}/fit", json=FIT, headers={"Accept": "image/png"})
     assert r.status_code == 406
 
@@ -296,4 +286,4 @@ def test_the_closed_loop_gives_the_simulations_verdict(shared: TestClient) -> No
     assert isinstance(answer["closed_loop"]["reasons"], list)
     assert answer["verdict"] == "fits"
     long = {**FIT, "closed_loop": True, "control_rate_hz": 5000, "motion": {"phase2_duration_s": 20}}
-    _refused(shared.post(f"{DEVICES}/{_stored(shared)}/fit", json=long), 422, "control_rate_hz")
+    refused(shared.post(f"{DEVICES}/{_stored(shared)}/fit", json=long), 422, "control_rate_hz")
