@@ -14,7 +14,7 @@ from sqlalchemy import select
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
-from app.store.profiles import Store, is_name_clash, version_record
+from app.store.profiles import Store, is_name_clash, version_record, version_row
 from app.store.records import History, Restored, VersionRecord
 from app.store.tables import Profile, ProfileVersion, name_key
 
@@ -52,18 +52,7 @@ def _add(session: Session, history: History) -> None:
         )
     )
     session.flush()
-    session.add_all(
-        ProfileVersion(
-            profile_id=history.id,
-            version=v.version,
-            name=v.name,
-            document=v.document,
-            created_at=v.created_at,
-            made_by=v.made_by,
-            retires=v.retires,
-        )
-        for v in history.versions
-    )
+    session.add_all(version_row(v) for v in history.versions)
     session.flush()
 
 

@@ -21,8 +21,9 @@ import threading
 import uuid
 from collections.abc import Iterator
 from contextlib import contextmanager
+from dataclasses import fields
 from datetime import UTC, datetime
-from typing import Any
+from typing import Any, Final
 
 from sqlalchemy import CursorResult, Engine, select, update
 from sqlalchemy.engine import URL
@@ -47,17 +48,19 @@ def now() -> datetime:
     return datetime.now(UTC)
 
 
+#: A version's record and its row share their names: each field of the record is a column of the row.
+VERSION_FIELDS: Final = tuple(f.name for f in fields(VersionRecord))
+
+
 def version_record(row: ProfileVersion) -> VersionRecord:
-    """Return a version row as its record."""
-    return VersionRecord(
-        profile_id=row.profile_id,
-        version=row.version,
-        name=row.name,
-        document=dict(row.document),
-        created_at=row.created_at,
-        made_by=row.made_by,
-        retires=row.retires,
-    )
+    """Return a version row as its record (its document a copy)."""
+    values = {name: getattr(row, name) for name in VERSION_FIELDS}
+    return VersionRecord(**{**values, "document": dict(row.document)})
+
+
+def version_row(record: VersionRecord) -> ProfileVersion:
+    """Return a version's record as the row that stores it."""
+    return ProfileVersion(**{name: getattr(record, name) for name in VERSION_FIELDS})
 
 
 def profile_record(row: Profile, current: ProfileVersion) -> ProfileRecord:

@@ -15,8 +15,9 @@ from sqlalchemy.orm import Session
 
 from app.store import NameTakenError, NotFoundError, RetiredError, StaleVersionError, Store, database_url
 from app.store.backup import histories, restore
-from app.store.profiles import is_name_clash, now
-from app.store.tables import Profile, name_key
+from app.store.profiles import VERSION_FIELDS, is_name_clash, now, version_record, version_row
+from app.store.records import VersionRecord
+from app.store.tables import Profile, ProfileVersion, name_key
 from tests.live import ROOT
 
 
@@ -217,3 +218,12 @@ def test_imports_of_one_backup_racing_add_each_profile_once(store: Store, tmp_pa
     assert all(sorted(pair) == ["added", "unchanged"] for pair in zip(first, second, strict=True))
     assert [(h.id, len(h.versions)) for h in histories(store)] == [(h.id, 2) for h in items]
     source.close()
+
+
+def test_a_version_record_and_its_row_have_the_same_names() -> None:
+    """version_record and version_row carry a version field by field between record and row."""
+    assert set(VERSION_FIELDS) == set(ProfileVersion.__table__.columns.keys())
+    record = VersionRecord("an-id", 2, "Exo", {"name": "Exo"}, now(), "anna", retires=True)
+    row = version_row(record)
+    assert version_record(row) == record
+    assert version_record(row).document is not row.document  # the record holds a copy
