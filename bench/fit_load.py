@@ -32,6 +32,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from example_profile import KNEE_HIP
 from load import ACCESS, LIFECYCLE, budget, lua_table, patients
 from run import bench_fit
 from serving import WRK, free_port, start, stop
@@ -40,22 +41,6 @@ MIXED = Path(__file__).with_name("mixed.lua")
 #: load.py's access line, with the editor's PUT besides GET and POST.
 ACCESS_LINE = re.compile(ACCESS.pattern.replace("(GET|POST)", "(GET|POST|PUT)"))
 EDITORS = 2
-#: bench_fit's exoskeleton and drives as a stored profile: docs/validation_device.py's Indego
-#: split scaled to 12 kg, with our example drive (not a datasheet's) at knee and hip.
-DRIVE = {"name": "drive", "continuous_torque_nm": 0.6, "peak_torque_nm": 2.5, "max_speed_rpm": 10_000.0,
-         "gear_ratio": 120.0, "gear_efficiency": 0.85, "rotor_inertia_kg_m2": 3.3e-5}  # fmt: skip
-KNEE_HIP = {
-    "name": "Knee-hip exoskeleton 12 kg",
-    "device": {
-        "kind": "exoskeleton",
-        "parts": [
-            {"segment": "hat", "mass_kg": 3.0, "com_from_joint_m": 0.05},
-            {"segment": "thigh", "mass_kg": 3.3, "com_from_joint_m": 0.15},
-            {"segment": "shank", "mass_kg": 1.2, "com_from_joint_m": 0.15},
-        ],
-    },
-    "actuators": {"knee": {"motor": DRIVE}, "hip": {"motor": DRIVE}},
-}
 
 
 def _call(port: int, method: str, path: str, body: Any = None, headers: dict[str, str] | None = None) -> Any:

@@ -1,23 +1,18 @@
 """The device profile the fit's tests fit: a 12 kg knee-hip exoskeleton with two example drives.
 
-docs/validation_device.py's Indego split scaled to 12 kg (hip 3.0 kg, per leg thigh 3.3 kg
-and shank 1.2 kg) with bench/run.py's example drive (``bench_fit``) at knee and hip: the
-drive is ours, not a datasheet's. :data:`WEAK_DRIVE` is one a tenth as strong at its peak.
+bench/example_profile.py's (the one bench/fit_load.py stores): docs/validation_device.py's
+Indego split scaled to 12 kg with bench/run.py's example drive (``bench_fit``) at knee and
+hip, here with the device's name and legs, a safety factor and notes too.
+:data:`WEAK_DRIVE` is one a tenth as strong at its peak.
 """
 
 from __future__ import annotations
 
 from typing import Any, Final
 
-DRIVE: Final[dict[str, Any]] = {
-    "name": "drive",
-    "continuous_torque_nm": 0.6,
-    "peak_torque_nm": 2.5,
-    "max_speed_rpm": 10_000.0,
-    "gear_ratio": 120.0,
-    "gear_efficiency": 0.85,
-    "rotor_inertia_kg_m2": 3.3e-5,
-}
+from bench.example_profile import DRIVE as DRIVE  # the example drive, for the fit tests too
+from bench.example_profile import KNEE_HIP as BENCH_PROFILE
+
 #: A drive that cannot carry the default man's knee (its joint-side peak 25.5 N*m).
 WEAK_DRIVE: Final[dict[str, Any]] = {
     **DRIVE,
@@ -26,18 +21,8 @@ WEAK_DRIVE: Final[dict[str, Any]] = {
     "peak_torque_nm": 0.25,
 }
 KNEE_HIP: Final[dict[str, Any]] = {
-    "name": "Knee-hip exoskeleton 12 kg",
-    "device": {
-        "name": "Indego split, 12 kg",
-        "kind": "exoskeleton",
-        "legs": "both",
-        "parts": [
-            {"segment": "hat", "mass_kg": 3.0, "com_from_joint_m": 0.05},
-            {"segment": "thigh", "mass_kg": 3.3, "com_from_joint_m": 0.15},
-            {"segment": "shank", "mass_kg": 1.2, "com_from_joint_m": 0.15},
-        ],
-    },
-    "actuators": {"knee": {"motor": DRIVE}, "hip": {"motor": DRIVE}},
+    **BENCH_PROFILE,
+    "device": {"name": "Indego split, 12 kg", **BENCH_PROFILE["device"], "legs": "both"},
     "safety_factor": 1.5,
     "notes": "The fit's test profile.",
 }
