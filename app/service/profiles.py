@@ -132,9 +132,11 @@ def expected_version(if_match: str | None, profile_id: str, required: bool = Tru
     raise ProblemError(_named(http_problem(412, words), IF_MATCH, words))
 
 
-def _fields(document: dict[str, Any]) -> dict[str, Any]:
-    profile = DeviceProfileIn.model_validate(document)
+def _made(version: VersionRecord) -> dict[str, Any]:
+    """Return what both answers show of ``version``: who made it, and the profile it holds."""
+    profile = DeviceProfileIn.model_validate(version.document)
     return {
+        "made_by": version.made_by,
         "name": profile.name,
         "device": profile.device,
         "actuators": profile.actuators,
@@ -152,8 +154,7 @@ def profile_out(record: ProfileRecord) -> DeviceProfileOut:
         updated_at=record.updated_at,
         retired=record.retired,
         retired_at=record.retired_at,
-        made_by=record.current.made_by,
-        **_fields(record.current.document),
+        **_made(record.current),
     )
 
 
@@ -163,9 +164,8 @@ def version_out(record: VersionRecord) -> DeviceProfileVersionOut:
         id=record.profile_id,
         version=record.version,
         created_at=record.created_at,
-        made_by=record.made_by,
         retires=record.retires,
-        **_fields(record.document),
+        **_made(record),
     )
 
 
