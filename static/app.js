@@ -1,8 +1,8 @@
 // Progressive enhancement of the forms; every page works without it.
 // On every page with the Device worn section (the calculator, the population), it shows only
 // the chosen kind's inputs (none, an exoskeleton's legs, a prosthesis' leg, what it replaces
-// and the residual limb), and its part masses' unit. On the calculator and a device's fit
-// page (the same patient fields):
+// and the residual limb), and its part masses' unit. On the calculator, a device's fit page
+// and a sizing page that asks for the patient (the same patient fields):
 // - a unit switch never changes what was typed: beside the field, the typed value is shown
 //   in the other unit as you type (1 lb = 0.45359237 kg, 1 in = 2.54 cm), as the server
 //   writes it on a result page (app/web/units.py, conversions);
@@ -16,7 +16,10 @@
   "use strict";
   var KG_PER_LB = 0.45359237;
   var M_PER_IN = 0.0254;
-  var form = document.getElementById("calculator") || document.getElementById("fit");
+  // A sizing page opened directly asks for the patient with the calculator's fields.
+  var units = document.querySelector("form .patient-units");
+  var form = document.getElementById("calculator") || document.getElementById("fit") ||
+    (units && units.closest("form"));
   if (!form) { return; }
 
   // The field's text with a decimal comma read as a point, and its number; null if none.
@@ -82,7 +85,8 @@
   }
   update();
   ["mass", "height", "height_ft", "height_in", "seat"].forEach(function (id) {
-    document.getElementById(id).addEventListener("input", update);
+    var el = document.getElementById(id);
+    if (el) { el.addEventListener("input", update); }
   });
   ["mass_unit", "height_unit", "seat_unit"].forEach(function (name) {
     form.querySelectorAll('input[name="' + name + '"]').forEach(function (el) {
@@ -93,7 +97,8 @@
   function showDurations() {
     var custom = checked("pace") === "custom";
     ["t1", "t2"].forEach(function (id) {
-      document.getElementById(id).closest(".field").hidden = !custom;
+      var el = document.getElementById(id);
+      if (el) { el.closest(".field").hidden = !custom; }
     });
   }
   showDurations();

@@ -1,8 +1,9 @@
 """The patient of a sizing page: from the calculator's query, or typed on the page itself.
 
 Opened from a result, the motor check and the recorded rise know the patient from the query
-(every calculator field). Opened directly, they show three fields of their own (body mass in
-kg, height in cm, sex), read by the calculator's rules, so limits and messages are the same.
+(every calculator field). Opened directly, they show the patient's own fields (body mass in
+kg or lb, height in cm, m or ft + in, sex), read by the calculator's rules, so units, limits
+and messages are the same.
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ from app.contract.estimate import EstimateRequest
 from app.web import forms
 
 #: The fields a page shows when the query names no patient.
-FIELDS = ("mass", "height", "sex")
+FIELDS = ("mass", "mass_unit", "height", "height_ft", "height_in", "height_unit", "sex")
 
 
 def read(
