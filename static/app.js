@@ -113,6 +113,29 @@
   }
 })();
 
+// A report's reference fields, repeated at the foot of every printed page: the rule of the
+// page's margin box (static/app.css, @page report) rewritten with what is typed.
+(function () {
+  "use strict";
+  var inputs = document.querySelectorAll(".report-ids input");
+  var sheet = Array.prototype.find.call(document.styleSheets, function (s) {
+    return s.href && s.href.indexOf("app.css") !== -1;
+  });
+  if (!inputs.length || !sheet) { return; }
+  var index = null;
+  function quoted(text) { return '"' + text.replace(/[\\"]/g, "\\$&").replace(/\n/g, " ") + '"'; }
+  function write() {
+    var text = Array.prototype.map.call(inputs, function (el) {
+      var label = document.querySelector('label[for="' + el.id + '"]');
+      return (label ? label.textContent : "") + ": " + (el.value.trim() || "____________");
+    }).join(" · ");
+    if (index !== null) { sheet.deleteRule(index); }
+    index = sheet.insertRule("@page report { @bottom-left { content: " + quoted(text) + "; } }", sheet.cssRules.length);
+  }
+  write();
+  inputs.forEach(function (el) { el.addEventListener("input", write); });
+})();
+
 (function () {
   "use strict";
   var print = document.querySelector(".print-button");

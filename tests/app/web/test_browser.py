@@ -244,6 +244,8 @@ SIZING_PAGES = (
     "/population?mass_min=40&mass_max=140&height_min=150&height_max=200&pace=typical",
     "/population?mass_min=40&mass_max=140&height_min=150&height_max=200&sex=male&pace=typical&cap_knee=60",
     "/sweep?mass=75&height=175&sex=male",
+    "/sweep",
+    "/sweep?mass=2000&mass_unit=lb&height_unit=ftin&height_ft=5&height_in=9",
 )
 
 
