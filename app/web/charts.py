@@ -141,7 +141,7 @@ def moment_chart(response: EstimateResponse, profile: Profile, rating: Rating) -
         )
     return MomentChart(
         width=width,
-        height=top + 3 * (panel + gap),
+        height=top + 3 * (panel + gap) + 20,  # room below the axis title at twice its size
         panels=panels,
         seat_off_at=x_of(response.model.phase1_duration_s),
         time_ticks=[Tick(x_of(tick), _label(tick)) for tick in _ticks(0.0, t_end, 6)],
@@ -233,18 +233,18 @@ def posture_figure(
     lo, hi = cop_range
     return PostureFigure(
         width=width,
-        height=base + 104,
+        height=base + 168,  # the scale and its two-line caption, room for labels at twice their size
         cell_width=cell,
         floor_at=base,
         poses=poses,
-        cop_scale=None if lo is None or hi is None else _cop_scale(width, base + 48, heel_m, toe_m, lo, hi),
+        cop_scale=None if lo is None or hi is None else _cop_scale(width, base + 74, heel_m, toe_m, lo, hi),
     )
 
 
 def _cop_scale(width: float, y: float, heel: float, toe: float, lo: float, hi: float) -> CopScale:
     """Return the scale at ``y`` [px] of the foot (``heel``, ``toe``) and the CoP's ``lo``, ``hi``. [m]"""
     x_min, x_max = min(heel, lo) - 0.02, max(toe, hi) + 0.02
-    left, right = 70.0, width - 30.0
+    left, right = 110.0, width - 30.0  # room for "CoP [cm]" at twice its size
 
     def x_of(x: float) -> float:
         return left + (x - x_min) / (x_max - x_min) * (right - left)
@@ -316,7 +316,7 @@ def angle_chart(
         )
     return AngleChart(
         width=width,
-        height=top + 3 * (panel + gap) + 6,  # room below the axis title
+        height=top + 3 * (panel + gap) + 24,  # room below the axis title at twice its size
         panels=panels,
         time_ticks=[Tick(x_of(tick), _label(tick)) for tick in _ticks(0.0, t_end, 6)],
     )
@@ -386,7 +386,7 @@ def limit_chart(
         )
     return LimitChart(
         width=width,
-        height=top + 3 * (panel + gap) + 6,  # room below the axis title
+        height=top + 3 * (panel + gap) + 24,  # room below the axis title at twice its size
         panels=panels,
         seat_off_at=x_of(seat_off_s),
         hold_at=x_of(hold_s),
