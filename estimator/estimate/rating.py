@@ -126,3 +126,11 @@ def rate(need: Need[Value], rating: Rating) -> JointRating[Value]:
         rated_rms / n,
         motor_speed_rpm(need.peak_speed_deg_s, rating.gear_ratio),
     )
+
+
+def motor_power_w(joint_power_w: Value, gear_efficiency: float) -> Value:
+    """Return the motor-shaft power behind ``joint_power_w`` through a gear of ``gear_efficiency``. [W]
+
+    The gearbox loses ``1 - gear_efficiency`` of what the motor gives, so the motor gives more.
+    """
+    return joint_power_w / gear_efficiency

@@ -26,7 +26,7 @@ from app.heavy import in_thread
 from app.service import fit
 from app.service.estimate import PageResult, page, profile_of, run, table_segments, to_domain
 from app.service.files import attachment, profile_csv
-from app.web import charts, form_fields, forms, units
+from app.web import answer, charts, form_fields, forms, units
 from app.web.device_form import section_context
 from app.web.templating import TEMPLATES
 from estimator import __version__
@@ -130,6 +130,7 @@ def result_context(
         entered = forms.entered_advanced(form.values, _table_values(estimate_request.patient))
         conversions = units.conversions(form.values)
     return {
+        "answer": answer.of_estimate(result.response, rating),
         "entered": entered,
         "conversions": conversions,
         "result": result.response,

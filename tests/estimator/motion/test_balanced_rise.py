@@ -306,7 +306,7 @@ def test_the_page_says_how_fast_the_patient_can_rise_unaided() -> None:
     fastest = estimate(EstimateInput(75.0, 1.75, "male")).balance.fastest_balanced_phase2_duration_s
     assert fastest is not None
     text = " ".join(verdict.get_text().split())
-    assert f"can rise without support in {fastest:.2f} s or slower" in text
+    assert f"the feet stay flat for a phase 2 (seat-off to standing) of {fastest:.2f} s or longer" in text
     assert "keeps the centre of pressure on the feet" in text
     brisk = client.get(
         "/", params={"mass": "75", "height": "175", "sex": "male", "pace": "custom", "t1": "0.5", "t2": "0.7"}

@@ -1,0 +1,102 @@
+"""The answer a technician acts on: one line per actuator first, its assumptions, then the detail."""
+
+from __future__ import annotations
+
+import re
+
+from bs4 import BeautifulSoup, Tag
+from fastapi.testclient import TestClient
+
+from app.main import app
+
+client = TestClient(app)
+QUERY = {"mass": "75", "mass_unit": "kg", "height": "175", "height_unit": "cm", "sex": "male"}
+
+
+def _soup(query: dict[str, str]) -> BeautifulSoup:
+    r = client.get("/", params=query)
+    assert r.status_code == 200, r.text[:500]
+    return BeautifulSoup(r.text, "html.parser")
+
+
+def _number(tag: Tag | None) -> float:
+    assert isinstance(tag, Tag)
+    return float(re.sub(r"[^0-9.\-]", "", tag.get_text().split()[0]))
+
+
+def _api(gear: float | None = None) -> dict[str, dict[str, float]]:
+    rating = {} if gear is None else {"rating": {"gear_ratio": gear}}
+    body = {"patient": {"body_mass_kg": 75.0, "height_m": 1.75, "sex": "male"}, **rating}
+    r = client.post("/api/v1/estimate", json=body)
+    assert r.status_code == 200
+    joints: dict[str, dict[str, float]] = r.json()["joints"]
+    return joints
+
+
+def test_the_answer_leads_the_result_with_the_ratings_of_the_api() -> None:
+    soup = _soup({**QUERY, "gear": "50"})
+    results = soup.select_one("#results")
+    assert isinstance(results, Tag)
+    first = results.find("section")
+    assert isinstance(first, Tag)
+    assert first.get("id") == "actuator-answer"
+    joints = _api(50.0)
+    for name, j in joints.items():
+        line = soup.select_one(f"#actuator-answer li[data-joint={name}]")
+        assert isinstance(line, Tag)
+        assert _number(line.select_one("[data-field=peak_nm]")) == round(j["rated_peak_torque_nm"], 1)
+        assert _number(line.select_one("[data-field=continuous_nm]")) == round(j["rated_rms_torque_nm"], 1)
+        assert _number(line.select_one("[data-field=speed_rpm]")) == round(j["peak_speed_deg_s"] / 6, 1)
+        assert _number(line.select_one("[data-field=power_w]")) == round(j["rated_peak_power_w"])
+        motor = _number(line.select_one("[data-field=motor_continuous_nm]"))
+        assert motor == round(j["motor_rms_torque_nm"], 3)
+        assert _number(line.select_one("[data-field=motor_speed_rpm]")) == round(j["motor_peak_speed_rpm"])
+        # the shaft gives the joint's power and the gearbox's loss (90 % efficient by default)
+        assert _number(line.select_one("[data-field=motor_power_w]")) == round(j["rated_peak_power_w"] / 0.9)
+    basis = soup.select_one("#actuator-answer [data-continuous]")
+    assert isinstance(basis, Tag)
+    assert basis["data-continuous"] == "rise"
+    assert "safety factor 1.5 included" in soup.select_one("#actuator-answer-basis").get_text()  # type: ignore[union-attr]
+
+
+def test_without_a_gearbox_the_answer_is_joint_side_only() -> None:
+    soup = _soup(QUERY)
+    assert soup.select("#actuator-answer li")
+    assert not soup.select("#actuator-answer [data-field=motor_peak_nm]")
+
+
+def test_the_assumptions_are_said_in_plain_words_beside_the_answer() -> None:
+    soup = _soup(QUERY)
+    items = {
+        li["data-assumes"]: li.get_text(" ", strip=True)
+        for li in soup.select("#plain-assumptions [data-assumes]")
+    }
+    assert set(items) == {"device", "arms", "legs", "table"}
+    assert "No device weight is included" in items["device"]
+    assert "young adult athletes" in items["table"]
+    assert "together" in items["legs"]
+    assert "push" in items["arms"]
+
+
+def test_the_balance_line_cannot_be_read_as_needing_no_device() -> None:
+    text = _soup(QUERY).select_one("#balance-verdict").get_text(" ", strip=True)  # type: ignore[union-attr]
+    assert "without support" not in text.split(":")[0]
+    assert text.startswith("Balance: with these motions the feet stay flat")
+    assert "says nothing about the strength" in text
+
+
+def test_the_engineering_detail_comes_after_the_answer_and_assumptions() -> None:
+    soup = _soup(QUERY)
+    blocks = (
+        "#actuator-answer, #plain-assumptions, section.assumptions, section.equations, section.sensitivity, "
+    )
+    blocks += "section.simpler"
+    found = [str(t.get("id") or t.get_attribute_list("class")[0]) for t in soup.select(blocks)]
+    assert found == [
+        "actuator-answer",
+        "plain-assumptions",
+        "assumptions",
+        "equations",
+        "sensitivity",
+        "simpler",
+    ]
