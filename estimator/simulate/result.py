@@ -176,8 +176,43 @@ class Simulation:
         return np.where(self.phase == 2, cop, np.nan)
 
     @cached_property
+    def first_at_limit(self) -> tuple[str, float] | None:
+        """Return the joint whose motor reached its torque limit first, and when [s]; None if none did."""
+        hits = [
+            (float(self.time_s[np.argmax(self.at_limit[:, j])]), name)
+            for j, name in enumerate(JOINTS)
+            if self.at_limit[:, j].any()
+        ]
+        if not hits:
+            return None
+        time, name = min(hits)
+        return name, time
+
+    @cached_property
     def reasons(self) -> list[Reason]:
-        """Why the patient does not stand; empty when they do."""
+        """Why the patient does not stand, the motor that fell short first leading; empty when they do.
+
+        What follows a motor at its limit (another joint trailing, the body leaving its range or
+        the feet) is a consequence, so the first motor to reach its limit is named first, with
+        what to change.
+        """
+        out = self._failures()
+        first = self.first_at_limit
+        if not out or first is None:
+            return out
+        name, time = first
+        own = next((r for r in out if r.joint == name and r.cause == "torque_limit"), None)
+        if own is not None:
+            out.remove(own)
+        change = (
+            f"the {name} motor reached its torque limit first, at {time:.2f} s: "
+            f"use a larger {name} motor or gearbox, or a slower rise"
+        )
+        out.insert(0, Reason(name, "torque_limit", change if own is None else f"{change}; {own.message}"))
+        return out
+
+    def _failures(self) -> list[Reason]:
+        """Return each way the rise fails, in the order they are checked."""
         out: list[Reason] = []
         if self.stopped is not None:
             out.append(

@@ -75,3 +75,16 @@ def test_without_a_patient_the_page_asks_for_one() -> None:
     soup = _soup({}, status=200)
     assert soup.select_one("form#simulate-patient [name=mass]") is not None
     assert soup.select_one("a[href='/']") is not None
+
+
+def test_a_smaller_knee_motor_is_named_first_with_what_to_change() -> None:
+    query = _as_shown()
+    for key in ("knee_peak", "knee_cont"):
+        query[key] = str(0.4 * float(query[key]))
+    first = _soup(query).select_one("#reasons li")
+    assert first is not None
+    assert first["data-joint"] == "knee"
+    assert first["data-cause"] == "torque_limit"
+    text = " ".join(first.get_text().split())
+    assert "reached its torque limit first" in text
+    assert "a larger knee motor or gearbox, or a slower rise" in text
