@@ -274,6 +274,14 @@ class CycleJoint(_Out):
     rated_cycle_rms_torque_nm: float = Field(description="The continuous rating per actuator [N*m].")
     positive_work_j: float = Field(description="Work done on the body per rise, both legs [J].")
     negative_work_j: float = Field(description="Work absorbed per rise, both legs [J].")
+    rated_peak_torque_nm: float = Field(
+        description="The rise's rated peak torque per actuator, as an estimate's [N*m]."
+    )
+    rated_rms_torque_nm: float = Field(
+        description="The rise's rated RMS torque per actuator, as an estimate's: not the cycle's [N*m]."
+    )
+    rated_peak_power_w: float = Field(description="The rise's rated peak power per actuator [W].")
+    peak_speed_deg_s: float = Field(description="The rise's peak joint speed [deg/s].")
 
 
 class CycleOut(_Out):

@@ -169,6 +169,10 @@ def motor_check(req: MotorCheckRequest) -> MotorCheckResponse:
                     rated_cycle_rms_torque_nm=loads.rated_cycle_rms_torque_nm[j],
                     positive_work_j=loads.positive_work_j[j],
                     negative_work_j=loads.negative_work_j[j],
+                    rated_peak_torque_nm=result.ratings[j].rated_peak_torque_nm,
+                    rated_rms_torque_nm=result.ratings[j].rated_rms_torque_nm,
+                    rated_peak_power_w=result.ratings[j].rated_peak_power_w,
+                    peak_speed_deg_s=result.joints[j].peak_speed_deg_s,
                 )
                 for j in JOINTS
             },

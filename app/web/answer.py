@@ -8,11 +8,11 @@ one is given, the RMS over the rise otherwise, and each line says which (:data:`
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Final, Literal
 
 from app.contract.estimate import EstimateResponse
+from app.contract.sizing import MotorCheckResponse
 from estimator.estimate.rating import Rating, motor_power_w, motor_speed_rpm, reduction
 from estimator.joints import JOINTS
 
@@ -61,28 +61,53 @@ class Answer:
         return CONTINUOUS[self.continuous]
 
 
-def of_estimate(
-    response: EstimateResponse, rating: Rating, cycle_rated_rms_nm: Mapping[str, float] | None = None
-) -> Answer:
-    """Return the answer of an estimate; with ``cycle_rated_rms_nm`` [N*m] continuous is the cycle's."""
+def _line(
+    joint: str, peak_nm: float, continuous_nm: float, speed_deg_s: float, power_w: float, rating: Rating
+) -> ActuatorLine:
+    """Return one actuator's line from its joint-side rating, through ``rating``'s gearbox if it has one."""
     n = rating.gear_ratio
+    joint_side = ActuatorLine(joint, peak_nm, continuous_nm, motor_speed_rpm(speed_deg_s, 1.0), power_w)
+    if n is None:
+        return joint_side
+    through = reduction(n, rating.gear_efficiency)
+    return replace(
+        joint_side,
+        motor_peak_nm=peak_nm / through,
+        motor_continuous_nm=continuous_nm / through,
+        motor_speed_rpm=motor_speed_rpm(speed_deg_s, n),
+        motor_power_w=motor_power_w(power_w, rating.gear_efficiency),
+    )
+
+
+def of_estimate(response: EstimateResponse, rating: Rating) -> Answer:
+    """Return the answer of an estimate: continuous is the rise's RMS, as no duty cycle is given."""
     lines = []
     for name in JOINTS:
         j = getattr(response.joints, name)
-        continuous = j.rated_rms_torque_nm if cycle_rated_rms_nm is None else cycle_rated_rms_nm[name]
-        lines.append(
-            ActuatorLine(
-                joint=name,
-                peak_nm=j.rated_peak_torque_nm,
-                continuous_nm=continuous,
-                speed_rpm=motor_speed_rpm(j.peak_speed_deg_s, 1.0),
-                power_w=j.rated_peak_power_w,
-                motor_peak_nm=j.motor_peak_torque_nm,
-                motor_continuous_nm=None if n is None else continuous / reduction(n, rating.gear_efficiency),
-                motor_speed_rpm=j.motor_peak_speed_rpm,
-                motor_power_w=None
-                if n is None
-                else motor_power_w(j.rated_peak_power_w, rating.gear_efficiency),
-            )
+        line = _line(
+            name,
+            j.rated_peak_torque_nm,
+            j.rated_rms_torque_nm,
+            j.peak_speed_deg_s,
+            j.rated_peak_power_w,
+            rating,
         )
-    return Answer(lines, "rise" if cycle_rated_rms_nm is None else "cycle", rating)
+        lines.append(line)
+    return Answer(lines, "rise", rating)
+
+
+def of_motor_check(response: MotorCheckResponse, rating: Rating) -> Answer:
+    """Return the answer of a motor check: continuous is the duty cycle's RMS."""
+    lines = []
+    for name in JOINTS:
+        c = response.cycle.joints[name]
+        line = _line(
+            name,
+            c.rated_peak_torque_nm,
+            c.rated_cycle_rms_torque_nm,
+            c.peak_speed_deg_s,
+            c.rated_peak_power_w,
+            rating,
+        )
+        lines.append(line)
+    return Answer(lines, "cycle", rating)

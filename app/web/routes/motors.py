@@ -21,8 +21,9 @@ from app.contract.problems import FieldProblem
 from app.contract.sizing import DutyCycleIn, MotorCheckRequest, MotorCheckResponse, MotorIn
 from app.contract.words import model_schema
 from app.middleware import BodyTooLargeError
+from app.service.estimate import to_domain
 from app.service.sizing import MOTOR_CSV_FORMAT, motor_check, motors_from_csv
-from app.web import forms, motor_fields, patient, verdicts, words
+from app.web import answer, forms, motor_fields, patient, verdicts, words
 from app.web.templating import page_context, render
 from estimator.errors import InputError
 
@@ -147,7 +148,9 @@ class MotorsForm:
         motors, problems = self._candidates(values, errors)
         context["csv_problems"] = problems
         if estimate_request is not None and duty is not None and motors and not problems and not errors:
-            context["result"] = self._check(estimate_request, duty, motors, errors)
+            context["result"] = result = self._check(estimate_request, duty, motors, errors)
+            if result is not None:
+                context["answer"] = answer.of_motor_check(result, to_domain(estimate_request).rating)
         response = render(request, "motors.html", context, {**errors, **({"file": "x"} if problems else {})})
         response.status_code = self.status or response.status_code
         return response

@@ -100,3 +100,46 @@ def test_the_engineering_detail_comes_after_the_answer_and_assumptions() -> None
         "sensitivity",
         "simpler",
     ]
+
+
+def test_motors_leads_with_the_answer_and_names_continuous_as_the_calculator_does() -> None:
+    from tests.app.web.test_sizing_pages import MOTOR_FORM
+
+    r = client.post("/motors?mass=75&height=175&sex=male&gear=50", data=MOTOR_FORM)
+    assert r.status_code == 200, r.text[:500]
+    soup = BeautifulSoup(r.text, "html.parser")
+    check = client.post(
+        "/api/v1/motor-check",
+        json={
+            "request": {"patient": {"body_mass_kg": 75.0, "height_m": 1.75, "sex": "male"}},
+            "duty_cycle": {"rises_per_hour": 20, "standing_dwell_s": 30},
+            "motors": [
+                {
+                    "name": "m",
+                    "continuous_torque_nm": 1,
+                    "peak_torque_nm": 3,
+                    "max_speed_rpm": 3000,
+                    "gear_ratio": 50,
+                }
+            ],
+        },
+    ).json()
+    rise = _api()
+    for name, c in check["cycle"]["joints"].items():
+        line = soup.select_one(f"#actuator-answer li[data-joint={name}]")
+        assert isinstance(line, Tag)
+        assert _number(line.select_one("[data-field=peak_nm]")) == round(
+            rise[name]["rated_peak_torque_nm"], 1
+        )
+        assert _number(line.select_one("[data-field=continuous_nm]")) == round(
+            c["rated_cycle_rms_torque_nm"], 1
+        )
+        # the rise's RMS, the calculator's, is given beside the cycle's under its own name
+        assert c["rated_rms_torque_nm"] == rise[name]["rated_rms_torque_nm"]
+        cell = soup.select_one(f"#cycle tr[data-joint={name}] td[data-field=rated_rms_torque_nm]")
+        assert _number(cell) == round(rise[name]["rated_rms_torque_nm"], 2)
+        assert line.select_one("[data-field=motor_peak_nm]") is not None
+    basis = soup.select_one("#actuator-answer [data-continuous]")
+    assert isinstance(basis, Tag)
+    assert basis["data-continuous"] == "cycle"
+    assert soup.select_one("#continuous-basis") is not None
