@@ -207,6 +207,10 @@ class CoverageOut(_Out):
         description="Per grid height, the heaviest patient covered; null where none in the range is [kg]."
     )
     covered_fraction: float = Field(description="Share of the mass-height rectangle covered [-].")
+    covered_fraction_by_joint: dict[str, float] = Field(
+        description="Per joint asked about, the share its rating alone covers [-]."
+    )
+    limiting_joint: str = Field(description="The joint whose rating covers the least: the one that limits.")
 
 
 class PopulationResponse(_Out):

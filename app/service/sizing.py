@@ -44,7 +44,7 @@ from estimator.estimate.inputs import EstimateInput
 from estimator.estimate.rating import Rating
 from estimator.joints import JOINTS
 from estimator.sizing.duty import DutyCycle, Motor, SpeedPoint, check_motor, cycle, smallest_passing
-from estimator.sizing.population import Population, coverage, size
+from estimator.sizing.population import Population, PopulationAnswer, coverage, size
 
 
 def sweep(req: SweepRequest) -> SweepResponse:
@@ -99,17 +99,7 @@ def population(req: PopulationRequest) -> PopulationResponse:
         heights=req.grid.heights,
         masses=req.grid.masses,
     )
-    covered = None
-    if req.coverage:
-        capacity = {str(joint): value for joint, value in req.coverage.items()}
-        limit = coverage(answer, capacity)
-        span = answer.masses_kg[-1] - answer.masses_kg[0]
-        share = np.where(np.isnan(limit), 0.0, (limit - answer.masses_kg[0]) / span if span > 0 else 1.0)
-        covered = CoverageOut(
-            capacity_nm=capacity,
-            max_body_mass_kg=[None if math.isnan(x) else float(x) for x in limit],
-            covered_fraction=float(np.mean(share)),
-        )
+    covered = None if not req.coverage else _coverage(answer, {str(j): v for j, v in req.coverage.items()})
     return PopulationResponse(
         joints={
             j: PopulationJoint(
@@ -127,6 +117,26 @@ def population(req: PopulationRequest) -> PopulationResponse:
             rated_peak_torque_nm={j: answer.rated_nm[j].tolist() for j in JOINTS},
         ),
         coverage=covered,
+    )
+
+
+def _covered_fraction(answer: PopulationAnswer, limit: np.ndarray) -> float:
+    """Return the share of the mass-height rectangle under ``limit`` [kg], (n_h,). [-]"""
+    span = answer.masses_kg[-1] - answer.masses_kg[0]
+    share = np.where(np.isnan(limit), 0.0, (limit - answer.masses_kg[0]) / span if span > 0 else 1.0)
+    return float(np.mean(share))
+
+
+def _coverage(answer: PopulationAnswer, capacity: dict[str, float]) -> CoverageOut:
+    """Return whom ``capacity`` [N*m] covers, all joints together and each joint alone."""
+    limit = coverage(answer, capacity)
+    by_joint = {j: _covered_fraction(answer, coverage(answer, {j: cap})) for j, cap in capacity.items()}
+    return CoverageOut(
+        capacity_nm=capacity,
+        max_body_mass_kg=[None if math.isnan(x) else float(x) for x in limit],
+        covered_fraction=_covered_fraction(answer, limit),
+        covered_fraction_by_joint=by_joint,
+        limiting_joint=min(by_joint, key=lambda j: by_joint[j]),
     )
 
 

@@ -143,3 +143,28 @@ def test_motors_leads_with_the_answer_and_names_continuous_as_the_calculator_doe
     assert isinstance(basis, Tag)
     assert basis["data-continuous"] == "cycle"
     assert soup.select_one("#continuous-basis") is not None
+
+
+def test_population_gives_each_joints_coverage_and_names_the_one_that_limits() -> None:
+    query = "mass_min=40&mass_max=140&height_min=150&height_max=200&sex=male&pace=typical"
+    r = client.get(f"/population?{query}&cap_ankle=400&cap_knee=150&cap_hip=400")
+    assert r.status_code == 200, r.text[:500]
+    soup = BeautifulSoup(r.text, "html.parser")
+    lines = {str(li["data-joint"]): li for li in soup.select("#coverage-joints li")}
+    assert set(lines) == {"ankle", "knee", "hip"}
+    assert [j for j, li in lines.items() if li.get("data-limits")] == ["knee"]
+    assert "the joint that limits" in lines["knee"].get_text()
+    api = client.post(
+        "/api/v1/population",
+        json={
+            "body_mass_kg": {"min": 40, "max": 140},
+            "height_m": {"min": 1.5, "max": 2.0},
+            "sexes": ["male"],
+            "coverage": {"ankle": 400, "knee": 150, "hip": 400},
+        },
+    ).json()["coverage"]
+    assert api["limiting_joint"] == "knee"
+    # the knee alone limits here, so the whole motor covers what the knee's rating covers
+    assert api["covered_fraction"] == api["covered_fraction_by_joint"]["knee"]
+    knee = _number(lines["knee"].select_one("[data-field=covered_fraction]"))
+    assert knee == round(100 * api["covered_fraction_by_joint"]["knee"])
