@@ -36,15 +36,16 @@ def _motor_in(m: Motor) -> MotorIn:
     return MotorIn(**asdict(inside))
 
 
-def rated_motors(req: EstimateRequest) -> MotorsIn:
-    """Return a motor exactly at each joint's rating for ``req``'s patient and device.
+def rated_at(req: EstimateRequest) -> tuple[MotorsIn, Estimate]:
+    """Return a motor exactly at each joint's rating, and the estimate whose rating it is.
 
     Raises
     ------
     estimator.errors.InputError
         For an impossible patient.
     """
-    return _rated(estimate(to_domain(req)))
+    result = estimate(to_domain(req))
+    return _rated(result), result
 
 
 def _rated(result: Estimate) -> MotorsIn:

@@ -13,6 +13,7 @@ from typing import Final, Literal
 
 from app.contract.estimate import EstimateResponse
 from app.contract.sizing import MotorCheckResponse
+from estimator.estimate.compute import Estimate
 from estimator.estimate.rating import Rating, motor_power_w, motor_speed_rpm, reduction
 from estimator.joints import JOINTS
 
@@ -90,6 +91,24 @@ def of_estimate(response: EstimateResponse, rating: Rating) -> Answer:
             j.rated_rms_torque_nm,
             j.peak_speed_deg_s,
             j.rated_peak_power_w,
+            rating,
+        )
+        lines.append(line)
+    return Answer(lines, "rise", rating)
+
+
+def of_rise(result: Estimate) -> Answer:
+    """Return the answer of a domain estimate (the simulated patient's): continuous is the rise's RMS."""
+    rating = result.request.rating
+    lines = []
+    for name in JOINTS:
+        r, j = result.ratings[name], result.joints[name]
+        line = _line(
+            name,
+            r.rated_peak_torque_nm,
+            r.rated_rms_torque_nm,
+            j.peak_speed_deg_s,
+            r.rated_peak_power_w,
             rating,
         )
         lines.append(line)

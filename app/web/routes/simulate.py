@@ -2,7 +2,7 @@
 
 The patient comes from the calculator's query, or is typed here when the page is opened
 directly (a GET form, so it then travels in the query too). The motors start at
-the patient's rating (a motor exactly at it, :func:`app.service.simulate.rated_motors`) and
+the patient's rating (a motor exactly at it, :func:`app.service.simulate.rated_at`) and
 can be edited; the route makes one call into :mod:`app.service.simulate` and hands the
 result to ``templates/simulate.html``. A plain function, so it runs in the thread pool: a
 simulation takes a few tenths of a second.
@@ -19,8 +19,8 @@ from pydantic import ValidationError
 from app.contract.simulate import MotorsIn, SimulateRequest
 from app.contract.words import model_schema, page_message
 from app.heavy import HeavyTurn
-from app.service.simulate import rated_motors, run_simulation
-from app.web import charts, forms, motor_fields
+from app.service.simulate import rated_at, run_simulation
+from app.web import answer, charts, forms, motor_fields
 from app.web.templating import page_context, render
 from estimator.errors import InputError
 from estimator.joints import JOINTS
@@ -114,7 +114,9 @@ def simulate_page(request: Request) -> Response:
         return render(request, "simulate.html", context, errors)
     context["patient"] = estimate_request.patient
     try:
-        rated: MotorsIn | None = rated_motors(estimate_request)
+        motors_at_rating, rise = rated_at(estimate_request)
+        rated: MotorsIn | None = motors_at_rating
+        context["answer"] = answer.of_rise(rise)
     except InputError as exc:
         rated = None
         errors["patient"] = exc.message

@@ -88,3 +88,17 @@ def test_a_smaller_knee_motor_is_named_first_with_what_to_change() -> None:
     text = " ".join(first.get_text().split())
     assert "reached its torque limit first" in text
     assert "a larger knee motor or gearbox, or a slower rise" in text
+
+
+def test_the_answer_line_per_actuator_comes_with_the_verdict() -> None:
+    soup = _soup(_as_shown())
+    rated = client.post("/api/v1/estimate", json=API_PATIENT).json()["joints"]
+    results = soup.select_one("#results")
+    assert results is not None
+    for joint in ("ankle", "knee", "hip"):
+        peak = results.select_one(f"#actuator-answer li[data-joint={joint}] [data-field=peak_nm]")
+        assert peak is not None
+        assert float(peak.get_text().split()[0]) == round(rated[joint]["rated_peak_torque_nm"], 1)
+    basis = results.select_one("#actuator-answer [data-continuous]")
+    assert basis is not None
+    assert basis["data-continuous"] == "rise"
