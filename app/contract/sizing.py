@@ -189,6 +189,11 @@ class PopulationJoint(_Out):
     peak_moment_nm: float = Field(description="Largest need, both legs [N*m].")
     rated_peak_torque_nm: float = Field(description="The rating covering everyone, per actuator [N*m].")
     governing_patient: GoverningOut = Field(description="Who needs it.")
+    rated_rms_torque_nm: float = Field(
+        description="The governing patient's rated RMS torque over the rise [N*m]."
+    )
+    rated_peak_power_w: float = Field(description="The governing patient's rated peak power [W].")
+    peak_speed_deg_s: float = Field(description="The governing patient's peak joint speed [deg/s].")
 
 
 class PopulationGrid(_Out):

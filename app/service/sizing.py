@@ -78,7 +78,6 @@ def population(req: PopulationRequest) -> PopulationResponse:
         For a device that cannot be (``device.*``), or one the patients cannot wear, and a
         grid over the cap with a device (``grid``).
     """
-    r = req.rating
     paces = req.paces or [req.motion]
     answer = size(
         Population(
@@ -87,7 +86,7 @@ def population(req: PopulationRequest) -> PopulationResponse:
             sexes=tuple(dict.fromkeys(req.sexes)),
             anthropometry=req.anthropometry,
             paces=tuple((p.phase1_duration_s, p.phase2_duration_s) for p in paces),
-            rating=Rating(r.safety_factor, r.leg_share, r.assist_fraction, r.gear_ratio, r.gear_efficiency),
+            rating=population_rating(req),
             template=EstimateInput(
                 body_mass_kg=1.0,
                 height_m=1.0,
@@ -99,6 +98,7 @@ def population(req: PopulationRequest) -> PopulationResponse:
         heights=req.grid.heights,
         masses=req.grid.masses,
     )
+    governing = _governing_estimates(req, answer)
     covered = None if not req.coverage else _coverage(answer, {str(j): v for j, v in req.coverage.items()})
     return PopulationResponse(
         joints={
@@ -106,6 +106,9 @@ def population(req: PopulationRequest) -> PopulationResponse:
                 peak_moment_nm=answer.peak_nm[j],
                 rated_peak_torque_nm=answer.rated_peak_torque_nm[j],
                 governing_patient=GoverningOut(**vars(answer.governing[j])),
+                rated_rms_torque_nm=governing[j].ratings[j].rated_rms_torque_nm,
+                rated_peak_power_w=governing[j].ratings[j].rated_peak_power_w,
+                peak_speed_deg_s=governing[j].joints[j].peak_speed_deg_s,
             )
             for j in JOINTS
         },
@@ -118,6 +121,29 @@ def population(req: PopulationRequest) -> PopulationResponse:
         ),
         coverage=covered,
     )
+
+
+def population_rating(req: PopulationRequest) -> Rating:
+    """Return the domain rating of a population request."""
+    r = req.rating
+    return Rating(r.safety_factor, r.leg_share, r.assist_fraction, r.gear_ratio, r.gear_efficiency)
+
+
+def _governing_estimates(req: PopulationRequest, answer: PopulationAnswer) -> dict[str, Estimate]:
+    """Return, per joint, the estimate of the patient who sets its rating: its RMS, speed and power."""
+    rating = population_rating(req)
+    return {
+        j: estimate(
+            EstimateInput(
+                **vars(answer.governing[j]),
+                anthropometry=req.anthropometry,
+                trajectory=req.trajectory,
+                rating=rating,
+                device=device_of(req.device),
+            )
+        )
+        for j in JOINTS
+    }
 
 
 def _covered_fraction(answer: PopulationAnswer, limit: np.ndarray) -> float:

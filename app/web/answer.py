@@ -12,7 +12,7 @@ from dataclasses import dataclass, replace
 from typing import Final, Literal
 
 from app.contract.estimate import EstimateResponse
-from app.contract.sizing import MotorCheckResponse
+from app.contract.sizing import MotorCheckResponse, PopulationResponse
 from estimator.estimate.compute import Estimate
 from estimator.estimate.rating import Rating, motor_power_w, motor_speed_rpm, reduction
 from estimator.joints import JOINTS
@@ -109,6 +109,23 @@ def of_rise(result: Estimate) -> Answer:
             r.rated_rms_torque_nm,
             j.peak_speed_deg_s,
             r.rated_peak_power_w,
+            rating,
+        )
+        lines.append(line)
+    return Answer(lines, "rise", rating)
+
+
+def of_population(response: PopulationResponse, rating: Rating) -> Answer:
+    """Return the answer of a population: peak covering everyone; RMS, speed, power of who sets it."""
+    lines = []
+    for name in JOINTS:
+        p = response.joints[name]
+        line = _line(
+            name,
+            p.rated_peak_torque_nm,
+            p.rated_rms_torque_nm,
+            p.peak_speed_deg_s,
+            p.rated_peak_power_w,
             rating,
         )
         lines.append(line)

@@ -23,8 +23,9 @@ from app.contract.sizing import (
 )
 from app.contract.words import model_schema, page_message
 from app.heavy import turn
-from app.service.sizing import population, sweep
+from app.service.sizing import population, population_rating, sweep
 from app.web import forms, sizing_charts, slips
+from app.web.answer import of_population
 from app.web.device_form import SECTION_FIELDS, section_context
 from app.web.form_fields import PACE_LABELS, PACES, PHASE1_SHARE
 from app.web.templating import page_context, render
@@ -243,5 +244,10 @@ async def population_page(request: Request) -> Response:
                 name = worn.field_of(exc.field) if exc.field.startswith("device") else "mass_min"
                 errors[name] = exc.message
             else:
-                context.update(result=answer, request_model=req, heatmaps=_heatmaps(answer))
+                context.update(
+                    result=answer,
+                    request_model=req,
+                    heatmaps=_heatmaps(answer),
+                    answer=of_population(answer, population_rating(req)),
+                )
     return render(request, "population.html", context, errors)

@@ -168,3 +168,36 @@ def test_population_gives_each_joints_coverage_and_names_the_one_that_limits() -
     assert api["covered_fraction"] == api["covered_fraction_by_joint"]["knee"]
     knee = _number(lines["knee"].select_one("[data-field=covered_fraction]"))
     assert knee == round(100 * api["covered_fraction_by_joint"]["knee"])
+
+
+def test_population_leads_with_peak_rms_speed_and_power_like_the_calculator() -> None:
+    query = "mass_min=40&mass_max=140&height_min=150&height_max=200&sex=male&pace=typical"
+    soup = BeautifulSoup(client.get(f"/population?{query}").text, "html.parser")
+    api = client.post(
+        "/api/v1/population",
+        json={
+            "body_mass_kg": {"min": 40, "max": 140},
+            "height_m": {"min": 1.5, "max": 2.0},
+            "sexes": ["male"],
+        },
+    ).json()["joints"]
+    knee = api["knee"]
+    g = knee["governing_patient"]
+    # the governing patient's own estimate gives the same RMS, speed and power
+    alone = client.post(
+        "/api/v1/estimate",
+        json={
+            "patient": {"body_mass_kg": g["body_mass_kg"], "height_m": g["height_m"], "sex": g["sex"]},
+            "motion": {
+                "phase1_duration_s": g["phase1_duration_s"],
+                "phase2_duration_s": g["phase2_duration_s"],
+            },
+        },
+    ).json()["joints"]["knee"]
+    assert knee["rated_rms_torque_nm"] == alone["rated_rms_torque_nm"]
+    assert knee["peak_speed_deg_s"] == alone["peak_speed_deg_s"]
+    line = soup.select_one("#actuator-answer li[data-joint=knee]")
+    assert isinstance(line, Tag)
+    assert _number(line.select_one("[data-field=peak_nm]")) == round(knee["rated_peak_torque_nm"], 1)
+    assert _number(line.select_one("[data-field=continuous_nm]")) == round(knee["rated_rms_torque_nm"], 1)
+    assert _number(line.select_one("[data-field=speed_rpm]")) == round(knee["peak_speed_deg_s"] / 6, 1)
