@@ -189,6 +189,11 @@ class PopulationJoint(_Out):
     peak_moment_nm: float = Field(description="Largest need, both legs [N*m].")
     rated_peak_torque_nm: float = Field(description="The rating covering everyone, per actuator [N*m].")
     governing_patient: GoverningOut = Field(description="Who needs it.")
+    rated_rms_torque_nm: float = Field(
+        description="The governing patient's rated RMS torque over the rise [N*m]."
+    )
+    rated_peak_power_w: float = Field(description="The governing patient's rated peak power [W].")
+    peak_speed_deg_s: float = Field(description="The governing patient's peak joint speed [deg/s].")
 
 
 class PopulationGrid(_Out):
@@ -207,6 +212,10 @@ class CoverageOut(_Out):
         description="Per grid height, the heaviest patient covered; null where none in the range is [kg]."
     )
     covered_fraction: float = Field(description="Share of the mass-height rectangle covered [-].")
+    covered_fraction_by_joint: dict[str, float] = Field(
+        description="Per joint asked about, the share its rating alone covers [-]."
+    )
+    limiting_joint: str = Field(description="The joint whose rating covers the least: the one that limits.")
 
 
 class PopulationResponse(_Out):
@@ -274,6 +283,14 @@ class CycleJoint(_Out):
     rated_cycle_rms_torque_nm: float = Field(description="The continuous rating per actuator [N*m].")
     positive_work_j: float = Field(description="Work done on the body per rise, both legs [J].")
     negative_work_j: float = Field(description="Work absorbed per rise, both legs [J].")
+    rated_peak_torque_nm: float = Field(
+        description="The rise's rated peak torque per actuator, as an estimate's [N*m]."
+    )
+    rated_rms_torque_nm: float = Field(
+        description="The rise's rated RMS torque per actuator, as an estimate's: not the cycle's [N*m]."
+    )
+    rated_peak_power_w: float = Field(description="The rise's rated peak power per actuator [W].")
+    peak_speed_deg_s: float = Field(description="The rise's peak joint speed [deg/s].")
 
 
 class CycleOut(_Out):

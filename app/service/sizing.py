@@ -44,7 +44,7 @@ from estimator.estimate.inputs import EstimateInput
 from estimator.estimate.rating import Rating
 from estimator.joints import JOINTS
 from estimator.sizing.duty import DutyCycle, Motor, SpeedPoint, check_motor, cycle, smallest_passing
-from estimator.sizing.population import Population, coverage, size
+from estimator.sizing.population import Population, PopulationAnswer, coverage, size
 
 
 def sweep(req: SweepRequest) -> SweepResponse:
@@ -78,7 +78,6 @@ def population(req: PopulationRequest) -> PopulationResponse:
         For a device that cannot be (``device.*``), or one the patients cannot wear, and a
         grid over the cap with a device (``grid``).
     """
-    r = req.rating
     paces = req.paces or [req.motion]
     answer = size(
         Population(
@@ -87,7 +86,7 @@ def population(req: PopulationRequest) -> PopulationResponse:
             sexes=tuple(dict.fromkeys(req.sexes)),
             anthropometry=req.anthropometry,
             paces=tuple((p.phase1_duration_s, p.phase2_duration_s) for p in paces),
-            rating=Rating(r.safety_factor, r.leg_share, r.assist_fraction, r.gear_ratio, r.gear_efficiency),
+            rating=population_rating(req),
             template=EstimateInput(
                 body_mass_kg=1.0,
                 height_m=1.0,
@@ -99,23 +98,17 @@ def population(req: PopulationRequest) -> PopulationResponse:
         heights=req.grid.heights,
         masses=req.grid.masses,
     )
-    covered = None
-    if req.coverage:
-        capacity = {str(joint): value for joint, value in req.coverage.items()}
-        limit = coverage(answer, capacity)
-        span = answer.masses_kg[-1] - answer.masses_kg[0]
-        share = np.where(np.isnan(limit), 0.0, (limit - answer.masses_kg[0]) / span if span > 0 else 1.0)
-        covered = CoverageOut(
-            capacity_nm=capacity,
-            max_body_mass_kg=[None if math.isnan(x) else float(x) for x in limit],
-            covered_fraction=float(np.mean(share)),
-        )
+    governing = _governing_estimates(req, answer)
+    covered = None if not req.coverage else _coverage(answer, {str(j): v for j, v in req.coverage.items()})
     return PopulationResponse(
         joints={
             j: PopulationJoint(
                 peak_moment_nm=answer.peak_nm[j],
                 rated_peak_torque_nm=answer.rated_peak_torque_nm[j],
                 governing_patient=GoverningOut(**vars(answer.governing[j])),
+                rated_rms_torque_nm=governing[j].ratings[j].rated_rms_torque_nm,
+                rated_peak_power_w=governing[j].ratings[j].rated_peak_power_w,
+                peak_speed_deg_s=governing[j].joints[j].peak_speed_deg_s,
             )
             for j in JOINTS
         },
@@ -127,6 +120,49 @@ def population(req: PopulationRequest) -> PopulationResponse:
             rated_peak_torque_nm={j: answer.rated_nm[j].tolist() for j in JOINTS},
         ),
         coverage=covered,
+    )
+
+
+def population_rating(req: PopulationRequest) -> Rating:
+    """Return the domain rating of a population request."""
+    r = req.rating
+    return Rating(r.safety_factor, r.leg_share, r.assist_fraction, r.gear_ratio, r.gear_efficiency)
+
+
+def _governing_estimates(req: PopulationRequest, answer: PopulationAnswer) -> dict[str, Estimate]:
+    """Return, per joint, the estimate of the patient who sets its rating: its RMS, speed and power."""
+    rating = population_rating(req)
+    return {
+        j: estimate(
+            EstimateInput(
+                **vars(answer.governing[j]),
+                anthropometry=req.anthropometry,
+                trajectory=req.trajectory,
+                rating=rating,
+                device=device_of(req.device),
+            )
+        )
+        for j in JOINTS
+    }
+
+
+def _covered_fraction(answer: PopulationAnswer, limit: np.ndarray) -> float:
+    """Return the share of the mass-height rectangle under ``limit`` [kg], (n_h,). [-]"""
+    span = answer.masses_kg[-1] - answer.masses_kg[0]
+    share = np.where(np.isnan(limit), 0.0, (limit - answer.masses_kg[0]) / span if span > 0 else 1.0)
+    return float(np.mean(share))
+
+
+def _coverage(answer: PopulationAnswer, capacity: dict[str, float]) -> CoverageOut:
+    """Return whom ``capacity`` [N*m] covers, all joints together and each joint alone."""
+    limit = coverage(answer, capacity)
+    by_joint = {j: _covered_fraction(answer, coverage(answer, {j: cap})) for j, cap in capacity.items()}
+    return CoverageOut(
+        capacity_nm=capacity,
+        max_body_mass_kg=[None if math.isnan(x) else float(x) for x in limit],
+        covered_fraction=_covered_fraction(answer, limit),
+        covered_fraction_by_joint=by_joint,
+        limiting_joint=min(by_joint, key=lambda j: by_joint[j]),
     )
 
 
@@ -169,6 +205,10 @@ def motor_check(req: MotorCheckRequest) -> MotorCheckResponse:
                     rated_cycle_rms_torque_nm=loads.rated_cycle_rms_torque_nm[j],
                     positive_work_j=loads.positive_work_j[j],
                     negative_work_j=loads.negative_work_j[j],
+                    rated_peak_torque_nm=result.ratings[j].rated_peak_torque_nm,
+                    rated_rms_torque_nm=result.ratings[j].rated_rms_torque_nm,
+                    rated_peak_power_w=result.ratings[j].rated_peak_power_w,
+                    peak_speed_deg_s=result.joints[j].peak_speed_deg_s,
                 )
                 for j in JOINTS
             },
