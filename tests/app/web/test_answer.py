@@ -103,7 +103,7 @@ def test_the_engineering_detail_comes_after_the_answer_and_assumptions() -> None
 
 
 def test_motors_leads_with_the_answer_and_names_continuous_as_the_calculator_does() -> None:
-    from tests.app.web.test_sizing_pages import MOTOR_FORM
+    from tests.app.web.motor_form import MOTOR_FORM
 
     r = client.post("/motors?mass=75&height=175&sex=male&gear=50", data=MOTOR_FORM)
     assert r.status_code == 200, r.text[:500]

@@ -14,18 +14,10 @@ from app.main import app
 from app.service.sizing import motor_check
 from app.web.templating import TEMPLATES
 from app.web.verdicts import criterion_verdict, verdict
+from tests.app.web.motor_form import MOTOR_FORM
 
 client = TestClient(app)
 QUERY = "mass=75&height=175&sex=male"
-MOTOR_FORM = {
-    "rises": "20",
-    "stand": "30",
-    "m_name": "EC45",
-    "m_cont": "0.3",
-    "m_peak": "2.5",
-    "m_speed": "6000",
-    "m_ratio": "100",
-}
 
 
 def _cells(html: str) -> list[str]:

@@ -9,6 +9,7 @@ from bs4 import BeautifulSoup, Tag
 from fastapi.testclient import TestClient
 
 from app.main import app
+from tests.app.web.motor_form import MOTOR_FORM
 
 client = TestClient(app)
 #: 160 lb and 5 ft 9 in: 72.57 kg and 1.7526 m (1 lb = 0.45359237 kg, 1 in = 0.0254 m).
@@ -19,15 +20,6 @@ IMPERIAL = {
     "height_ft": "5",
     "height_in": "9",
     "sex": "male",
-}
-MOTOR_FORM = {
-    "rises": "20",
-    "stand": "30",
-    "m_name": "EC45",
-    "m_cont": "0.3",
-    "m_peak": "2.5",
-    "m_speed": "6000",
-    "m_ratio": "100",
 }
 
 

@@ -19,18 +19,10 @@ from estimator.estimate.inputs import EstimateInput
 from estimator.recorded.analysis import estimate_recorded
 from estimator.recorded.recording import read_csv
 from tests.app.web import exoskeleton
+from tests.app.web.motor_form import MOTOR_FORM
 
 client = TestClient(app)
 QUERY = "mass=75&height=175&sex=male"
-MOTOR_FORM = {
-    "rises": "20",
-    "stand": "30",
-    "m_name": "EC45",
-    "m_cont": "0.3",
-    "m_peak": "2.5",
-    "m_speed": "6000",
-    "m_ratio": "100",
-}
 
 
 def _soup(html: str) -> BeautifulSoup:
