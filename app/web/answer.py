@@ -8,6 +8,7 @@ one is given, the RMS over the rise otherwise, and each line says which (:data:`
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass, replace
 from typing import Final, Literal
 
@@ -80,70 +81,54 @@ def _line(
     )
 
 
+#: One joint's figures for its line: joint, peak and continuous torque [N*m], peak speed [deg/s],
+#: peak power [W], all joint side with the safety factor.
+Figures = tuple[str, float, float, float, float]
+
+
+def _answer(rows: Iterable[Figures], continuous: Literal["rise", "cycle"], rating: Rating) -> Answer:
+    """Return the answer of each joint's figures, ``continuous`` naming what the RMS is over."""
+    return Answer([_line(*row, rating) for row in rows], continuous, rating)
+
+
 def of_estimate(response: EstimateResponse, rating: Rating) -> Answer:
     """Return the answer of an estimate: continuous is the rise's RMS, as no duty cycle is given."""
-    lines = []
-    for name in JOINTS:
-        j = getattr(response.joints, name)
-        line = _line(
-            name,
-            j.rated_peak_torque_nm,
-            j.rated_rms_torque_nm,
-            j.peak_speed_deg_s,
-            j.rated_peak_power_w,
-            rating,
-        )
-        lines.append(line)
-    return Answer(lines, "rise", rating)
+    joints = [(name, getattr(response.joints, name)) for name in JOINTS]
+    rows = [
+        (n, j.rated_peak_torque_nm, j.rated_rms_torque_nm, j.peak_speed_deg_s, j.rated_peak_power_w)
+        for n, j in joints
+    ]
+    return _answer(rows, "rise", rating)
 
 
 def of_rise(result: Estimate) -> Answer:
     """Return the answer of a domain estimate (the simulated patient's): continuous is the rise's RMS."""
-    rating = result.request.rating
-    lines = []
-    for name in JOINTS:
-        r, j = result.ratings[name], result.joints[name]
-        line = _line(
-            name,
+    rows = [
+        (
+            n,
             r.rated_peak_torque_nm,
             r.rated_rms_torque_nm,
-            j.peak_speed_deg_s,
+            result.joints[n].peak_speed_deg_s,
             r.rated_peak_power_w,
-            rating,
         )
-        lines.append(line)
-    return Answer(lines, "rise", rating)
+        for n, r in ((n, result.ratings[n]) for n in JOINTS)
+    ]
+    return _answer(rows, "rise", result.request.rating)
 
 
 def of_population(response: PopulationResponse, rating: Rating) -> Answer:
     """Return the answer of a population: peak covering everyone; RMS, speed, power of who sets it."""
-    lines = []
-    for name in JOINTS:
-        p = response.joints[name]
-        line = _line(
-            name,
-            p.rated_peak_torque_nm,
-            p.rated_rms_torque_nm,
-            p.peak_speed_deg_s,
-            p.rated_peak_power_w,
-            rating,
-        )
-        lines.append(line)
-    return Answer(lines, "rise", rating)
+    rows = [
+        (n, p.rated_peak_torque_nm, p.rated_rms_torque_nm, p.peak_speed_deg_s, p.rated_peak_power_w)
+        for n, p in ((n, response.joints[n]) for n in JOINTS)
+    ]
+    return _answer(rows, "rise", rating)
 
 
 def of_motor_check(response: MotorCheckResponse, rating: Rating) -> Answer:
     """Return the answer of a motor check: continuous is the duty cycle's RMS."""
-    lines = []
-    for name in JOINTS:
-        c = response.cycle.joints[name]
-        line = _line(
-            name,
-            c.rated_peak_torque_nm,
-            c.rated_cycle_rms_torque_nm,
-            c.peak_speed_deg_s,
-            c.rated_peak_power_w,
-            rating,
-        )
-        lines.append(line)
-    return Answer(lines, "cycle", rating)
+    rows = [
+        (n, c.rated_peak_torque_nm, c.rated_cycle_rms_torque_nm, c.peak_speed_deg_s, c.rated_peak_power_w)
+        for n, c in ((n, response.cycle.joints[n]) for n in JOINTS)
+    ]
+    return _answer(rows, "cycle", rating)
