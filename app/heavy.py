@@ -12,11 +12,13 @@ meanwhile.
 Routes take a turn with the :data:`HeavyTurn` dependency (held until the route returns,
 whatever it raises), or with ``async with`` :func:`turn` where only part of a route is heavy.
 
-Work that is not heavy but takes a core for a tenth of a second (a device's fit, the first
-for a patient never seen) runs in the thread pool through :func:`in_thread`, at most
-``STS_HEAVY_CONCURRENCY`` at once: any more would only take turns at the interpreter's lock,
-each slower than alone, while holding threads the pool's other routes (a profile's change)
-wait for. The rest wait their turn without a thread.
+Work that is not heavy but takes a core for some tens of milliseconds (a device's fit, the
+first for a patient never seen) runs in the thread pool through :func:`in_thread`, one at a
+time per worker (:data:`LOCK_BOUND_THREADS`): it is small numpy calls and Python, held by the
+interpreter's lock, so a second thread only takes turns at the lock with the first, and the
+turns cost more than they share (bench/RESULTS.md, 2026-12-22, third pass: two fits at once
+took some 65 ms of CPU each, one at a time 39). The rest wait their turn without a thread,
+and the pool's other routes (a profile's change) are not kept waiting for threads.
 """
 
 from __future__ import annotations
@@ -32,6 +34,10 @@ from fastapi import Depends, HTTPException, Request
 
 #: Batches of more requests than this take a turn; smaller ones are answered as they come.
 LARGE_BATCH: Final = 100
+
+#: Lock-bound work (:func:`in_thread`) run at once per worker: one, as the interpreter's lock
+#: runs it anyway (module notes). [-]
+LOCK_BOUND_THREADS: Final = 1
 
 #: What a refused request is told to wait before it asks again. [s]
 RETRY_AFTER_S: Final = 10
@@ -49,14 +55,14 @@ T = TypeVar("T")
 class HeavyWork:
     """At most ``concurrency`` heavy requests at once and ``queue`` waiting (one per application).
 
-    ``threads`` bounds the work run through :func:`in_thread` to as many at once.
+    ``threads`` bounds the work run through :func:`in_thread` to :data:`LOCK_BOUND_THREADS` at once.
     """
 
     def __init__(self, concurrency: int, queue: int) -> None:
         self._turns = anyio.Semaphore(concurrency)
         self._queue = queue
         self._waiting = 0
-        self.threads = anyio.CapacityLimiter(concurrency)
+        self.threads = anyio.CapacityLimiter(LOCK_BOUND_THREADS)
 
     @property
     def waiting(self) -> int:
@@ -92,7 +98,7 @@ def turn(request: Request) -> AbstractAsyncContextManager[None]:
 
 
 async def in_thread(request: Request, fn: Callable[..., T], *args: object) -> T:
-    """Return ``fn(*args)`` computed in a worker thread, at most as many at once as heavy turns."""
+    """Return ``fn(*args)`` computed in a worker thread, :data:`LOCK_BOUND_THREADS` at once per worker."""
     heavy: HeavyWork = request.app.state.heavy
     return await anyio.to_thread.run_sync(partial(fn, *args), limiter=heavy.threads)
 

@@ -3,10 +3,10 @@
 The device and its actuators come from the stored profile (its current version, or
 ``?version=n``), never from the request. The answer is the contract's FitResponse, or with
 ``Accept: text/csv`` the planned rise at the settings as the controller's setpoints. A fit
-takes some milliseconds to a tenth of a second of a core (its first for a patient never
-seen), so it runs in a worker thread, as many at once as the server has heavy-work turns
-(:func:`app.heavy.in_thread`); with ``closed_loop`` it also simulates the rise and first
-waits for a heavy-work turn, as a simulation does.
+takes some tens of milliseconds of a core (a patient never seen), so it runs in a worker
+thread, one at a time per worker (:func:`app.heavy.in_thread`: the interpreter's lock runs it
+anyway); with ``closed_loop`` it also simulates the rise and first waits for a heavy-work
+turn, as a simulation does.
 """
 
 from __future__ import annotations

@@ -10,7 +10,7 @@ pages are never cached, and the access log omits query
 strings.
 
 The fit itself runs in a worker thread (:func:`app.heavy.in_thread`): a patient's first fit
-takes a tenth of a second of a core.
+takes some tens of milliseconds of a core.
 """
 
 from __future__ import annotations
