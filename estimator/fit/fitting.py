@@ -4,8 +4,9 @@
 answers (docs/design/contract.md, "Devices and their fit"; docs/design/fit.md):
 
 - per powered joint, the motor check of one actuator at the requested pace and assist
-  (:func:`estimator.sizing.duty.check_motor`, with the actuator's own rating), its limiting
-  check and margin; an unpowered joint is not checked;
+  (:func:`estimator.sizing.duty.check_motor`'s checks, with the actuator's own rating, from
+  the rise's lines: :meth:`estimator.fit.loads.JointLoads.needs`), its limiting check and
+  margin; an unpowered joint is not checked;
 - the fastest phase 2 the device delivers (:func:`estimator.fit.limits.fastest_phase2`),
   the largest assist at the requested pace (:func:`estimator.fit.limits.max_assist`), and
   the heaviest patient of this height, sex and pace it covers
@@ -36,18 +37,21 @@ import math
 from dataclasses import dataclass, replace
 from typing import Final
 
+import numpy as np
+
 from estimator.errors import InputError
 from estimator.estimate.compute import Estimate, estimate_many
 from estimator.estimate.inputs import EstimateInput, scenario_of
 from estimator.estimate.rating import Rating, rate
-from estimator.fit.heaviest import heaviest_patient, patient_margin, worst_margin
+from estimator.fit.heaviest import heaviest_patient, least, patient_margin, worst_margin
 from estimator.fit.limits import FastestPace, fastest_phase2, max_assist
 from estimator.fit.loads import JointLoads
 from estimator.fit.profile import DeviceProfile, JointActuators
 from estimator.joints import JOINTS
+from estimator.mechanics.dynamics import FloatArray
 from estimator.motion.scenario import Scenario
 from estimator.simulate import Controller, Simulation, simulate
-from estimator.sizing.duty import Check, DutyCycle, Motor, check_motor, dwells
+from estimator.sizing.duty import Check, DutyCycle, Motor, dwells, judged
 
 #: Paces are set in steps of this: a device's fastest is rounded up to the next one. [s]
 SETTINGS_STEP_S: Final = 0.01
@@ -164,14 +168,16 @@ def fit(
     most = max_assist(loads)
     t2, assist, paced = _pace_and_assist(profile, scenario, duty, fastest.device, most, assist_fraction)
     asked, chosen = _estimates(profile, request, t2, assist)
-    joints = {j: joint_fit(profile, asked, duty, j, assist_fraction) for j in profile.powered}
+    needs = [one.needs(np.array([scenario.phase2_duration_s]), assist_fraction) for one in loads]
+    joints = {one.joint: joint_fit(profile, asked, one, need) for one, need in zip(loads, needs, strict=True)}
+    worst = min(least(one.margins_of(need)) for one, need in zip(loads, needs, strict=True))
     as_asked = (t2, assist) == (request.phase2_duration_s, assist_fraction)
     return Fit(
         profile=profile,
         joints=joints,
         fastest_phase2_duration_s=fastest,
         max_assist_fraction=most,
-        heaviest_patient_kg=_heaviest(profile, request, loads, duty),
+        heaviest_patient_kg=_heaviest(profile, request, worst, duty),
         settings=Settings(
             phase1_duration_s=request.phase1_duration_s,
             phase2_duration_s=t2,
@@ -187,18 +193,25 @@ def fit(
 
 
 def joint_fit(
-    profile: DeviceProfile, result: Estimate, duty: DutyCycle, joint: str, assist: float
+    profile: DeviceProfile, result: Estimate, loads: JointLoads, needs: dict[str, FloatArray]
 ) -> JointFit:
-    """Return the motor check of one actuator at ``joint`` of ``result``'s patient, at ``assist``."""
+    """Return the motor check of one actuator at ``loads``' joint of ``result``'s patient.
+
+    ``needs`` are ``loads``' at the request's pace and assist (:meth:`JointLoads.needs`):
+    :func:`estimator.sizing.duty.check_motor`'s needs of that estimate, from the same
+    reduction of the same moments, the rise's lines scaled (module notes of
+    :mod:`estimator.fit.loads`).
+    """
+    joint, assist = loads.joint, result.request.rating.assist_fraction
     rating = profile.rating(joint, assist)
-    check = check_motor(rated_as(result, rating), duty, profile.actuators[joint].motor, joint)
-    margins = {name: c.margin_percent / 100.0 for name, c in check.checks.items()}
+    checks = judged(needs, loads.motor)
+    margins = {name: c.margin_percent / 100.0 for name, c in checks.items()}
     limiting = min(margins, key=margins.__getitem__)
     return JointFit(
-        passes=check.passes,
+        passes=all(c.passes for c in checks.values()),
         limiting=limiting,
         margin=margins[limiting],
-        checks=check.checks,
+        checks=checks,
         actuators=profile.actuators[joint].actuators,
         leg_share=rating.leg_share,
         rated_peak_torque_nm=rate(result.joints[joint], rating).rated_peak_torque_nm,
@@ -223,15 +236,16 @@ def joint_loads(profile: DeviceProfile, scenario: Scenario, duty: DutyCycle) -> 
     ]
 
 
-def _heaviest(
-    profile: DeviceProfile, request: EstimateInput, loads: list[JointLoads], duty: DutyCycle
-) -> float | None:
-    """Return the heaviest patient of ``request``'s height, sex and pace the device covers. [kg]"""
+def _heaviest(profile: DeviceProfile, request: EstimateInput, margin: float, duty: DutyCycle) -> float | None:
+    """Return the heaviest patient of ``request``'s height, sex and pace the device covers. [kg]
+
+    ``margin`` is the worst margin of ``request``'s patient.
+    """
     assist = request.rating.assist_fraction
     return heaviest_patient(
         patient_margin(lambda mass: joint_loads(profile, _sized(request, mass), duty), assist),
         request.body_mass_kg,
-        min(worst_margin(one, assist) for one in loads),
+        margin,
     )
 
 

@@ -19,13 +19,14 @@ multiple of the step passes and the next fails.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import Final
 
 import numpy as np
 
 from estimator.errors import InputError
 from estimator.fit.loads import JointLoads
+from estimator.mechanics.dynamics import FloatArray
 
 #: The body masses searched: the contract's range for ``patient.body_mass_kg``. [kg]
 MASS_RANGE_KG: Final = (10.0, 350.0)
@@ -149,5 +150,9 @@ def patient_margin(make: Callable[[float], Sequence[JointLoads]], assist: float)
 
 def worst_margin(loads: JointLoads, assist: float) -> float:
     """Return the least margin of every check of ``loads`` at its own pace, at ``assist``. [-]"""
-    t2 = np.array([loads.scenario.phase2_duration_s])
-    return min(float(v[0]) for v in loads.margins(t2, assist).values())
+    return least(loads.margins(np.array([loads.scenario.phase2_duration_s]), assist))
+
+
+def least(margins: Mapping[str, FloatArray]) -> float:
+    """Return the least of one pace's ``margins`` (:meth:`JointLoads.margins`, a batch of one). [-]"""
+    return min(float(v[0]) for v in margins.values())

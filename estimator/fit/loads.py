@@ -202,7 +202,10 @@ class JointLoads:
 
         -inf where the capacity is 0 or the cycle leaves no time to sit.
         """
-        needs = self.needs(phase2_s, assist)
+        return self.margins_of(self.needs(phase2_s, assist))
+
+    def margins_of(self, needs: dict[str, FloatArray]) -> dict[str, FloatArray]:
+        """Return each check's margin of ``needs`` (:meth:`needs`), as :meth:`margins`. [-], (k,) each"""
         return {name: margin(needs[name], cap) for name, cap in self.capacities().items()}
 
     def pace_need(self, name: str, phase2_s: FloatArray, assist: float) -> FloatArray:

@@ -280,8 +280,7 @@ def check_motor(result: Estimate, duty: DutyCycle, motor: Motor, joint: str) -> 
         still=(np.asarray(stand[j] * load), np.asarray(seat[j] * load)),
         duration_s=np.asarray(result.scenario.duration_s),
     )
-    needs = shaft_needs(samples, motor, duty)
-    checks = {name: _check(float(needs[name]), cap) for name, cap in capacities(motor).items()}
+    checks = judged(shaft_needs(samples, motor, duty), motor)
     passes = all(c.passes for c in checks.values())
     return MotorCheck(checks=checks, passes=passes, at_speed=closest_to_line(samples, motor))
 
@@ -349,6 +348,11 @@ def speed_share(torque: FloatArray, omega: FloatArray, motor: Motor) -> FloatArr
     share = np.divide(magnitude, available, out=np.full_like(magnitude, TORQUE_SPEED_CAP), where=some)
     share[~some & (magnitude == 0.0)] = 0.0
     return np.asarray(np.minimum(share, TORQUE_SPEED_CAP))
+
+
+def judged(needs: dict[str, FloatArray], motor: Motor) -> dict[str, Check]:
+    """Return each check of one rise's ``needs`` (:func:`shaft_needs`, a batch of one) against ``motor``."""
+    return {name: _check(float(np.ravel(needs[name])[0]), cap) for name, cap in capacities(motor).items()}
 
 
 def capacities(motor: Motor) -> dict[str, float]:
