@@ -1,8 +1,9 @@
-"""Exact inversions of the fit: intervals of assist and of pace, and the root on a refined peak.
+"""Exact inversions of the fit: intervals of assist and of pace, onsets, and the root on a refined peak.
 
 Each instant of a rise gives a load that is affine in the assist and linear in lambda =
 H / (g T^2) (:mod:`estimator.fit.loads`), so "within the limit at every instant" is an
-intersection of intervals, found exactly here; the cycle RMS is a quadratic in the assist.
+intersection of intervals, found exactly here; the cycle RMS is a quadratic in the assist, and
+so is each instant's torque-speed condition in 1 / T (:func:`quadratic_onset`).
 The peak the estimate reports is refined between grid instants, the vertex of a parabola
 (:func:`estimator.mechanics.peaks.parabola`): :func:`vertex_root` solves for it in closed
 form while the peak stays at one instant, and :func:`refine_root` brackets it otherwise.
@@ -66,6 +67,29 @@ def line_interval(alpha: FloatArray, beta: FloatArray, cap: float) -> tuple[floa
     hi = float(np.min(np.where(d < 0.0, root, np.inf)))
     lo = max(float(np.max(np.where((d > 0.0) & (c < 0.0), root, -np.inf))), 0.0)
     return (lo, hi) if lo <= hi else None
+
+
+def quadratic_onset(qa: FloatArray, qb: FloatArray, qc: FloatArray, lo: float, hi: float) -> float:
+    """Return the least u in [lo, hi] past which some qa_i u^2 + qb_i u + qc_i > 0; inf if none there.
+
+    Each row is positive on an open set of u: everywhere, outside its roots (qa > 0), between
+    them (qa < 0) or on a half-line (qa = 0). Its infimum from lo on is lo where the row is
+    positive there already, else the larger root (qa > 0), the smaller one if lo lies below
+    it (qa < 0), or -qc / qb (qa = 0 < qb): exact, as :func:`line_interval` is for lines.
+    """
+    positive = (qa * lo + qb) * lo + qc > 0.0
+    disc = qb * qb - 4.0 * qa * qc
+    with np.errstate(divide="ignore", invalid="ignore"):
+        # The root of the larger magnitude first, the other from the product: no cancellation.
+        big = -0.5 * (qb + np.copysign(np.sqrt(disc), qb))
+        first, second = big / qa, qc / big
+        line = -qc / qb
+    small, large = np.fmin(first, second), np.fmax(first, second)
+    onset = np.where((qa > 0.0) & (disc >= 0.0), large, np.inf)
+    onset = np.where((qa < 0.0) & (disc > 0.0) & (lo <= small), small, onset)
+    onset = np.where((qa == 0.0) & (qb > 0.0), line, onset)
+    least = float(np.where(positive, lo, onset).min(initial=np.inf))
+    return least if least <= hi else math.inf
 
 
 def vertex_root(alpha: FloatArray, beta: FloatArray, cap: float, start: float) -> float | None:

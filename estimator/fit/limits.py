@@ -8,7 +8,9 @@ actuator meets it, at the requested assist:
   refined peak the estimate reports (:meth:`JointLoads.torque_lambda`);
 - ``speed``: joint speed scales as 1 / T2, so T2 = (peak |dq/ds|) / (motor top speed /
   gear ratio), the peak as the estimate reports it;
-- ``torque_speed`` and ``power``: grow with pace; a vectorised bisection over
+- ``torque_speed``: each instant's condition is two quadratics in 1 / T2, inverted
+  exactly (:meth:`JointLoads.torque_speed_onset`);
+- ``power``: grows with pace, a cubic in 1 / T2 per instant; a vectorised bisection over
   many paces at a time brackets the slowest failing pace to
   :data:`PACE_TOLERANCE_S` (:func:`bisect_paces`);
 - ``balance``: the fastest balanced phase 2 (:func:`estimator.mechanics.balance.balanced_durations`);
@@ -21,7 +23,7 @@ any pace); None that no phase 2 meets it (phase 1 or the still postures already 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Final
 
@@ -41,6 +43,9 @@ CANDIDATES: Final = 24
 LAST_CANDIDATES: Final = 256
 #: The bisection stops when the slowest failing and fastest passing paces are this close. [s]
 PACE_TOLERANCE_S: Final = 1e-4
+#: A pace found in closed form is given this share slower than its onset, so that it passes
+#: whatever the rounding of the roots (far inside :data:`PACE_TOLERANCE_S`). [-]
+ONSET_MARGIN: Final = 1e-9
 
 
 @dataclass(frozen=True)
@@ -66,12 +71,9 @@ def fastest_phase2(loads: Sequence[JointLoads], assist: float) -> FastestPace:
     sc = loads[0].scenario
     torque = _slowest([_torque_pace(one, assist) for one in loads])
     speed = _slowest([_speed_pace(one) for one in loads])
-    # Past the top speed, or over the peak, no torque-speed line holds: it fails faster than both.
-    known = [t for t in (torque, speed) if t is not None]
-    failing = {"torque_speed": (1.0 - 1e-3) * max(known)} if known else {}
-    bisected = bisect_paces(lambda name, t2: _pace_margin(loads, name, t2, assist), failing=failing)
+    torque_speed = _torque_speed_pace(loads, assist)
+    power = bisect_paces(lambda name, t2: _pace_margin(loads, name, t2, assist), ("power_w",))["power_w"]
     balance, _ = balanced_durations(sc.unit.balanced_lambdas, sc.height_m, sc.gravity)
-    power, torque_speed = bisected["power_w"], bisected["torque_speed"]
     return FastestPace(
         torque=torque,
         speed=speed,
@@ -98,6 +100,20 @@ def _torque_pace(loads: JointLoads, assist: float) -> float | None:
     return 0.0 if math.isinf(lam) else math.sqrt(sc.height_m / (sc.gravity * lam))
 
 
+def _torque_speed_pace(loads: Sequence[JointLoads], assist: float) -> float | None:
+    """Return the fastest phase 2 under the torque-speed lines, in closed form on the grid's instants. [s]
+
+    The slowest pace of :data:`PACE_SEARCH_S` at which some instant overruns its line
+    (:meth:`JointLoads.torque_speed_onset`), on its passing side by :data:`ONSET_MARGIN`;
+    the fastest searched when none does there, None when the slowest does.
+    """
+    lo, hi = 1.0 / PACE_SEARCH_S[1], 1.0 / PACE_SEARCH_S[0]
+    onset = min(one.torque_speed_onset(assist, lo, hi) for one in loads)
+    if onset <= lo:
+        return None
+    return PACE_SEARCH_S[0] if math.isinf(onset) else (1.0 + ONSET_MARGIN) / onset
+
+
 def _speed_pace(loads: JointLoads) -> float | None:
     """Return the fastest phase 2 under the top speed: peak |dq/ds| n / omega_max. [s]"""
     one, two = loads.phases
@@ -118,29 +134,21 @@ def _pace_margin(loads: Sequence[JointLoads], name: str, phase2_s: FloatArray, a
 
 
 def bisect_paces(
-    margins: Callable[[str, FloatArray], FloatArray],
-    names: tuple[str, ...] = ("torque_speed", "power_w"),
-    failing: Mapping[str, float] | None = None,
+    margins: Callable[[str, FloatArray], FloatArray], names: tuple[str, ...] = ("torque_speed", "power_w")
 ) -> dict[str, float | None]:
     """Return per criterion the fastest phase 2 above which every pace passes. [s]
 
     ``margins(name, paces)`` gives a criterion's margin at many phase-2 durations at once.
-    A first round of :data:`FIRST_CANDIDATES` spans :data:`PACE_SEARCH_S` geometrically,
-    from the criterion's pace in ``failing`` if it is known to fail there; each later round
-    splits the bracket (the slowest failing pace, the next passing one) into
-    :data:`CANDIDATES` paces, until it is
-    within :data:`PACE_TOLERANCE_S`; the passing end is returned. A criterion met at the
-    fastest pace searched gives that pace (0 when no motor has it), one failed at the
-    slowest gives None.
+    A first round of :data:`FIRST_CANDIDATES` spans :data:`PACE_SEARCH_S` geometrically;
+    each later round splits the bracket (the slowest failing pace, the next passing one)
+    into :data:`CANDIDATES` paces, until it is within :data:`PACE_TOLERANCE_S`; the passing
+    end is returned. A criterion met at the fastest pace searched gives that pace (0 when no
+    motor has it), one failed at the slowest gives None.
     """
     out: dict[str, float | None] = {}
     for name in names:
-        start = max(PACE_SEARCH_S[0], (failing or {}).get(name, 0.0))
-        grid = np.geomspace(start, PACE_SEARCH_S[1], FIRST_CANDIDATES)
+        grid = np.geomspace(*PACE_SEARCH_S, FIRST_CANDIDATES)
         values = margins(name, grid)
-        if values[0] >= 0.0 and start > PACE_SEARCH_S[0]:  # not failing after all: search everything
-            grid = np.geomspace(*PACE_SEARCH_S, FIRST_CANDIDATES)
-            values = margins(name, grid)
         ok = values >= 0.0
         if np.all(np.isposinf(values)):
             out[name] = 0.0

@@ -16,7 +16,7 @@ motor speed is omega_i = n |q'_i| / T. The check's figures are
 ``check_motor`` makes of an estimate's (peak, cycle RMS by the same Simpson rule, speed,
 torque-speed share, power), here for many phase-2 durations at once.
 
-Two exact inversions follow from the lines:
+Three exact inversions follow from the lines:
 
 - **Assist.** Each instant's torque is affine in A, so "|tau_i| under a limit" (peak,
   torque-speed, power: each instant's limit does not depend on A) is an interval of A per
@@ -29,6 +29,9 @@ Two exact inversions follow from the lines:
   instants (:func:`estimator.mechanics.peaks.grid_peaks`), a little above the grid's:
   lambda is then moved onto the refined peak, in closed form while the peak stays at one
   instant (:mod:`estimator.fit.intervals`; :meth:`JointLoads.torque_lambda`).
+- **Torque-speed line and pace.** With u = 1 / T the torque is alpha_i + beta_i H u^2 / g
+  and the speed grows as u, so each instant's "under the line" is two quadratics in u: the
+  slowest pace at which one turns positive is exact (:meth:`JointLoads.torque_speed_onset`).
 """
 
 from __future__ import annotations
@@ -47,6 +50,7 @@ from estimator.fit.intervals import (
     affine_interval,
     line_interval,
     quadratic_interval,
+    quadratic_onset,
     refine_root,
     vertex_root,
 )
@@ -326,11 +330,7 @@ class JointLoads:
         lam1 = sc.height_m / (sc.gravity * sc.phase1_duration_s**2)
         if self.refined_peak(1, np.array([lam1]), assist)[0] > cap:
             return None
-        two = self.phases[1]
-        alpha = assist * self.weight_height * self.load * two.a
-        beta = assist * self.weight_height * self.load * two.b - (
-            self.motor.rotor_inertia_kg_m2 * self.motor.gear_ratio * two.accel * sc.gravity / sc.height_m
-        )
+        alpha, beta = self.torque_lines(assist)
         bounds = line_interval(alpha, beta, cap)
         if bounds is None:
             return None
@@ -344,6 +344,43 @@ class JointLoads:
         if guess is not None and abs(float(excess(np.array([guess]))[0])) <= PEAK_TOLERANCE:
             return guess
         return refine_root(excess, bounds[1])
+
+    def torque_lines(self, assist: float) -> tuple[FloatArray, FloatArray]:
+        """Return phase 2's shaft torque at ``assist``, a line in lambda per instant: alpha, beta. [N*m], (n,)
+
+        alpha + lambda beta = A x - r (module notes), the rotor's term -J n q'' g lambda / H in beta.
+        """
+        two, sc, m = self.phases[1], self.scenario, self.motor
+        alpha = assist * self.weight_height * self.load * two.a
+        beta = assist * self.weight_height * self.load * two.b - (
+            m.rotor_inertia_kg_m2 * m.gear_ratio * two.accel * sc.gravity / sc.height_m
+        )
+        return alpha, beta
+
+    def torque_speed_onset(self, assist: float, lo: float, hi: float) -> float:
+        """Return the least u = 1 / T2 in [lo, hi] past which the torque-speed line is overrun, or inf. [1/s]
+
+        ``lo`` when phase 1, at its own duration, overruns it already. Each phase-2 instant
+        passes while |alpha + beta H u^2 / g| <= P (1 - n |q'| u / omega_max), P the peak
+        torque (:meth:`torque_lines`, :func:`estimator.sizing.duty.speed_limited_torque`):
+        two quadratics in u, inverted exactly (:func:`estimator.fit.intervals.quadratic_onset`).
+        The check's share at a top speed reached with no torque at all is 0 where this counts
+        it overrun: a single pace of a single instant, which no search would find either.
+        """
+        x1, r1, w1 = self.shaft(1, np.array([self.scenario.phase1_duration_s]))
+        if float(self.used(assist * x1 - r1, w1).max()) > 1.0:
+            return lo
+        alpha, beta = self.torque_lines(assist)
+        sc, cap = self.scenario, self.motor.peak_torque_nm
+        bend = beta * (sc.height_m / sc.gravity)
+        slope = cap * self.motor.gear_ratio * np.abs(self.phases[1].speed) / self.omega_max
+        return quadratic_onset(
+            np.concatenate([bend, -bend]),
+            np.concatenate([slope, slope]),
+            np.concatenate([alpha - cap, -alpha - cap]),
+            lo,
+            hi,
+        )
 
     def refined_peak(self, phase: int, lam: FloatArray, assist: float) -> FloatArray:
         """Return the peak |shaft torque| of ``phase`` at each lambda, refined as in the estimate. [N*m]"""

@@ -12,7 +12,7 @@ from estimator.estimate.compute import Estimate
 from estimator.estimate.inputs import scenario_of
 from estimator.estimate.rating import Rating
 from estimator.fit import DeviceProfile, JointActuators
-from estimator.fit.intervals import affine_interval, line_interval, quadratic_interval
+from estimator.fit.intervals import affine_interval, line_interval, quadratic_interval, quadratic_onset
 from estimator.fit.loads import JointLoads
 from estimator.motion.scenario import Scenario
 from estimator.sizing.duty import DutyCycle
@@ -73,3 +73,40 @@ def test_the_line_interval_by_hand() -> None:
     assert line_interval(np.array([6.0]), np.array([1.0]), 5.0) is None
     lo, hi = line_interval(np.array([1.0]), np.array([0.0]), 5.0) or (0.0, 0.0)
     assert (lo, math.isinf(hi)) == (0.0, True)
+
+
+def test_the_quadratic_onset_by_hand() -> None:
+    # u^2 - 3u + 2 > 0 outside 1 and 2: from 1.5 on, past 2; from 0.5, at once.
+    one = (np.array([1.0]), np.array([-3.0]), np.array([2.0]))
+    assert quadratic_onset(*one, 1.5, 10.0) == 2.0
+    assert quadratic_onset(*one, 0.5, 10.0) == 0.5
+    assert math.isinf(quadratic_onset(*one, 1.5, 1.9))  # not within the range
+    # -u^2 + 3u - 2 > 0 between them: past 1 from below it, never from beyond 2; u - 1 > 0 past 1.
+    assert quadratic_onset(np.array([-1.0]), np.array([3.0]), np.array([-2.0]), 0.5, 10.0) == 1.0
+    assert math.isinf(quadratic_onset(np.array([-1.0]), np.array([3.0]), np.array([-2.0]), 2.5, 10.0))
+    assert quadratic_onset(np.array([0.0]), np.array([1.0]), np.array([-1.0]), 0.5, 10.0) == 1.0
+    # The least over the rows.
+    rows = (np.array([1.0, 0.0]), np.array([-3.0, 1.0]), np.array([2.0, -1.8]))
+    assert quadratic_onset(*rows, 1.5, 10.0) == pytest.approx(1.8, rel=1e-15)
+
+
+def test_the_quadratic_onset_against_a_scan() -> None:
+    # Random quadratics: the onset is where a dense scan of u first finds one positive.
+    rng = np.random.default_rng(3)
+    u = np.linspace(0.1, 5.0, 200_001)
+    for _ in range(20):
+        qa, qb, qc = rng.normal(size=(3, 6))
+        onset = quadratic_onset(qa, qb, qc, 0.1, 5.0)
+        positive = ((qa[:, None] * u + qb[:, None]) * u + qc[:, None] > 0.0).any(axis=0)
+        scanned = u[np.argmax(positive)] if positive.any() else math.inf
+        assert onset == pytest.approx(scanned, abs=3e-5) or onset == scanned
+
+
+def test_the_torque_speed_onset_is_where_the_check_starts_failing() -> None:
+    (knee, hip) = _loads(scenario_of(PROFILE.worn_by(MAN, 1.0)))
+    for one in (knee, hip):
+        onset = one.torque_speed_onset(0.8, 1 / 60.0, 20.0)
+        assert math.isfinite(onset)
+        slower, faster = np.array([(1 + 1e-9) / onset]), np.array([(1 - 1e-6) / onset])
+        assert one.needs(slower, 0.8)["torque_speed"][0] <= 1.0
+        assert one.needs(faster, 0.8)["torque_speed"][0] > 1.0
