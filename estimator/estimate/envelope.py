@@ -131,23 +131,25 @@ def _greedy(
 
     ``columns`` are, per lambda, the line of the instant nearest its peak: intercepts and
     slopes, then with a device its intercepts and slopes per kg of m_d (``ratio`` = m_d / M).
-    Each round adds the line of the lambda where the envelope falls furthest short.
+    Each round adds the line of the lambda where the envelope falls furthest short: the
+    envelope so far is the larger of the last one and that line (a maximum, exact in any order).
     """
     chosen: list[int] = []
     kept: list[list[float]] = [[] for _ in columns]  # each chosen line's coefficients, rounded once
+    envelope = np.full(len(lam), -np.inf)
+    floor = np.maximum(truth, np.finfo(float).tiny)
     worst = 0
     while True:
         chosen.append(worst)
-        idx = np.array(chosen)
-        for column, values in zip(columns, kept, strict=True):
-            values.append(_round(float(column[worst])))
-        rounded = [np.array(values) for values in kept]
-        envelope = np.max(_lines(rounded, ratio, lam), axis=-1)
+        line = [_round(float(column[worst])) for column in columns]
+        for value, values in zip(line, kept, strict=True):
+            values.append(value)
+        envelope = np.maximum(envelope, _lines([np.array([value]) for value in line], ratio, lam)[:, 0])
         # A joint the motion never loads (truth 0) is matched exactly by a zero line.
-        shortfall = np.abs(truth - envelope) / np.maximum(truth, np.finfo(float).tiny)
+        shortfall = np.abs(truth - envelope) / floor
         worst = int(np.argmax(shortfall))
         if shortfall[worst] <= FIT_TOLERANCE or worst in chosen:
-            return idx, rounded
+            return np.array(chosen), [np.array(values) for values in kept]
 
 
 def _lines(rounded: list[FloatArray], ratio: float, lam: FloatArray) -> FloatArray:
