@@ -13,7 +13,9 @@ moving mass m_d, :func:`estimator.device.worn_body.device_body`) at the line's i
 a_i, b_i those of the patient's own links as worn (a prosthesis' replaced segments gone,
 :func:`estimator.device.worn_body.worn_patient`), per kg of M, on the same motion. The
 equation shows the device's term so a technician sees what the device costs; the four
-coefficients are rounded and the rounded split is the law used.
+coefficients are rounded and the rounded split is the law used. They are computed at the
+kept lines' instants only (:meth:`DeviceLines.at`): each instant's moments are its own row
+of the dynamics, so they are those of the whole grid's, a few dozen rows instead of 1025.
 """
 
 from __future__ import annotations
@@ -22,29 +24,36 @@ from dataclasses import dataclass
 
 from estimator.body.anthropometry import Body
 from estimator.mechanics.dynamics import Chain, FloatArray, gravity_moments, joint_moments
+from estimator.mechanics.peaks import IndexArray
 from estimator.motion.unit_rise import UnitRise
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class DeviceLines:
-    """A worn device's share of a unit rise's lines, to split the law (module notes)."""
+    """A worn device's share of a unit rise's lines, to split the law (module notes); by identity."""
 
     #: m_d, the device's moving mass. [kg]
     mass_kg: float
     #: m_d / M. [-]
     ratio: float
-    #: Per phase, c: the gravity moments of the device's parts alone per kg of m_d (per m_d g H)
-    #: on the unit rise's own motion; tuple of ndarray (n, 3). [-]
-    gravity: tuple[FloatArray, FloatArray]
-    #: Per phase, e: the inertial moments of the device's parts alone per kg of m_d (per m_d H^2
-    #: / T^2) on the unit rise's own motion; tuple of ndarray (n, 3). [-]
-    inertial: tuple[FloatArray, FloatArray]
-    #: Per phase, a: the gravity moments of the patient's own links as worn, per kg of M, on the
-    #: same motion; tuple of ndarray (n, 3). [-]
-    patient_gravity: tuple[FloatArray, FloatArray]
-    #: Per phase, b: the inertial moments of the patient's own links as worn, per kg of M, on
-    #: the same motion; tuple of ndarray (n, 3). [-]
-    patient_inertial: tuple[FloatArray, FloatArray]
+    #: The unit rise whose motion both chains move through.
+    unit: UnitRise
+    #: The patient's own links as worn, per kg of M and per m of H.
+    patient: Chain
+    #: The device's parts alone, per kg of m_d and per m of H.
+    device: Chain
+
+    def at(self, phase: int, instants: IndexArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """Return a, b, c and e at grid ``instants`` of ``phase``, (m, 3) each. [-]
+
+        a and b: the patient's own links' gravity moments per M g H and inertial moments
+        per M H^2 / T^2; c and e: the device's parts', per kg of m_d instead of M (module notes).
+        """
+        motion = self.unit.phase(phase).motion
+        q, qd, qdd = motion.q[instants], motion.qd[instants], motion.qdd[instants]
+        a, c = (gravity_moments(chain, q, gravity=1.0) for chain in (self.patient, self.device))
+        b, e = (joint_moments(chain, q, qd, qdd, gravity=0.0) for chain in (self.patient, self.device))
+        return a, b, c, e
 
 
 def device_lines(
@@ -62,25 +71,20 @@ def device_lines(
     m_d = float(device_chain.total_mass)
     if m_d <= 0.0:
         return None
-    a, b = _unit_moments(unit, Chain.from_body(patient), body_mass_kg, height_m)
-    c, e = _unit_moments(unit, device_chain, m_d, height_m)
     return DeviceLines(
-        mass_kg=m_d, ratio=m_d / body_mass_kg, gravity=c, inertial=e, patient_gravity=a, patient_inertial=b
+        mass_kg=m_d,
+        ratio=m_d / body_mass_kg,
+        unit=unit,
+        patient=_per_unit(Chain.from_body(patient), body_mass_kg, height_m),
+        device=_per_unit(device_chain, m_d, height_m),
     )
 
 
-def _unit_moments(
-    unit: UnitRise, chain: Chain, mass_kg: float, height_m: float
-) -> tuple[tuple[FloatArray, FloatArray], tuple[FloatArray, FloatArray]]:
-    """Return per phase ``chain``'s gravity and inertial moments on ``unit``'s motion, per kg and m."""
-    per_kg = Chain(
+def _per_unit(chain: Chain, mass_kg: float, height_m: float) -> Chain:
+    """Return ``chain`` per kg of ``mass_kg`` and per m of ``height_m``."""
+    return Chain(
         mass=chain.mass / mass_kg,
         length=chain.length / height_m,
         com=chain.com / height_m,
         inertia=chain.inertia / (mass_kg * height_m**2),
     )
-    g1, g2 = (gravity_moments(per_kg, ph.motion.q, gravity=1.0) for ph in unit.phases)
-    i1, i2 = (
-        joint_moments(per_kg, ph.motion.q, ph.motion.qd, ph.motion.qdd, gravity=0.0) for ph in unit.phases
-    )
-    return (g1, g2), (i1, i2)

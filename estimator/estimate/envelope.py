@@ -114,8 +114,8 @@ def fit_envelope(
         columns = [sign * a_grid[index], sign * b_grid[index]]
         ratio = 0.0
     else:
-        parts = (device.patient_gravity, device.patient_inertial, device.gravity, device.inertial)
-        columns = [sign * part[phase - 1][index, joint] for part in parts]
+        rows, where = np.unique(index, return_inverse=True)  # the few instants the lines are at
+        columns = [sign * part[where, joint] for part in device.at(phase, rows)]
         ratio = device.ratio
     idx, rounded = _greedy(np.abs(peak), lam, columns, ratio)
     order = np.argsort(lam[idx])

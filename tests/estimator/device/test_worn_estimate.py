@@ -303,11 +303,9 @@ def test_the_unrounded_split_is_the_combined_line_to_1e9() -> None:
         own, parts = worn_patient(sc.worn.patient, device), device_body(sc.worn.patient, device)
         lines = device_lines(sc.unit, own, parts, sc.body_mass_kg, sc.height_m)
         assert lines is not None
-        for k, ph in enumerate(sc.unit.phases):
-            for split, combined in (
-                (lines.patient_gravity[k] + lines.ratio * lines.gravity[k], ph.gravity),
-                (lines.patient_inertial[k] + lines.ratio * lines.inertial[k], ph.inertial),
-            ):
+        for ph in sc.unit.phases:
+            a, b, c, e = lines.at(ph.number, np.arange(len(ph.s)))
+            for split, combined in ((a + lines.ratio * c, ph.gravity), (b + lines.ratio * e, ph.inertial)):
                 np.testing.assert_allclose(split, combined, rtol=1e-9, atol=1e-9 * np.abs(combined).max())
 
 
