@@ -246,6 +246,7 @@ def _heaviest(profile: DeviceProfile, request: EstimateInput, margin: float, dut
         patient_margin(lambda mass: joint_loads(profile, _sized(request, mass), duty), assist),
         request.body_mass_kg,
         margin,
+        profile.device.moving_mass_kg,
     )
 
 

@@ -4,7 +4,8 @@ The device's mass stays as it is while the patient's changes, so each mass is a 
 proportions of their own, with a unit rise of their own (docs/design/device.md, "In the
 estimate"): the search evaluates few masses. Moments grow with mass, so every check's
 margin falls with it; the search steps from the patient towards the crossing (a first
-guess proportional to the need, then secant steps), brackets it, and narrows the bracket
+guess with the need in proportion to the mass moved, the patient's and the device's parts on
+the links, then secant steps), brackets it, and narrows the bracket
 by regula falsi (the Illinois variant) on the grid of :data:`MASS_STEP_KG`, until one
 multiple of the step passes and the next fails.
 
@@ -45,10 +46,13 @@ _LIGHTEST: Final = round(MASS_RANGE_KG[0] / MASS_STEP_KG)
 _HEAVIEST: Final = round(MASS_RANGE_KG[1] / MASS_STEP_KG)
 
 
-def heaviest_patient(margin_of_mass: MarginOfMass, body_mass_kg: float, margin: float) -> float | None:
+def heaviest_patient(
+    margin_of_mass: MarginOfMass, body_mass_kg: float, margin: float, carried_kg: float = 0.0
+) -> float | None:
     """Return the heaviest multiple of :data:`MASS_STEP_KG` covered, inf, or None (module notes). [kg]
 
-    ``margin`` is the worst margin of the patient at ``body_mass_kg``.
+    ``margin`` is the worst margin of the patient at ``body_mass_kg``; ``carried_kg`` the
+    mass that moves with every patient alike, the device's on the links, for the first guess.
     """
     known: dict[int, float] = {}
 
@@ -61,11 +65,11 @@ def heaviest_patient(margin_of_mass: MarginOfMass, body_mass_kg: float, margin: 
 
     steps = body_mass_kg / MASS_STEP_KG
     if margin >= 0.0:
-        found = _climb(at, (body_mass_kg, margin, math.floor(steps + 1e-9)))
+        found = _climb(at, (body_mass_kg, margin, math.floor(steps + 1e-9)), carried_kg)
         if found is None:
             return math.inf
     else:
-        found = _descend(at, (body_mass_kg, margin, math.ceil(steps - 1e-9)))
+        found = _descend(at, (body_mass_kg, margin, math.ceil(steps - 1e-9)), carried_kg)
         if found is None:
             return None
     return round(_narrow(at, *found) * MASS_STEP_KG, 9)
@@ -77,10 +81,21 @@ def _root(point: _Point, before: _Point) -> float | None:
     return None if f == f0 else m - f * (m - m0) / (f - f0)
 
 
-def _climb(at: Callable[[int], _Point], passing: _Point) -> tuple[_Point, _Point] | None:
+def _first_guess(mass_kg: float, margin: float, carried_kg: float) -> float:
+    """Return the mass at which the need meets the capacity, the need in proportion to the mass moved. [kg]
+
+    The mass moved is the patient's and ``carried_kg``, the device's on the links, which every
+    patient carries alike: the need at mass m is the patient's, (1 - margin) of the capacity,
+    times (m + carried) / (mass + carried). A first guess only; the grid's neighbours decide.
+    With no device part, the need in proportion to the patient's mass.
+    """
+    return (mass_kg + carried_kg) / (1.0 - margin) - carried_kg
+
+
+def _climb(at: Callable[[int], _Point], passing: _Point, carried_kg: float) -> tuple[_Point, _Point] | None:
     """Return a passing point and a heavier failing one, or None if the heaviest mass passes."""
     m, f, _ = passing
-    guess = m / (1.0 - f) if f < 1.0 else 2.0 * m  # the need in proportion to the mass
+    guess = _first_guess(m, f, carried_kg) if f < 1.0 else 2.0 * m
     while True:
         k = min(max(math.ceil(guess / MASS_STEP_KG), passing[2] + 1), _HEAVIEST)
         point = at(k)
@@ -93,10 +108,10 @@ def _climb(at: Callable[[int], _Point], passing: _Point) -> tuple[_Point, _Point
         passing = point
 
 
-def _descend(at: Callable[[int], _Point], failing: _Point) -> tuple[_Point, _Point] | None:
+def _descend(at: Callable[[int], _Point], failing: _Point, carried_kg: float) -> tuple[_Point, _Point] | None:
     """Return a passing point and a heavier failing one, or None if no lighter patient passes."""
     m, f, _ = failing
-    guess, unplanned = m / (1.0 - f), _LIGHTEST - 1  # the lightest known mass with no rise
+    guess, unplanned = _first_guess(m, f, carried_kg), _LIGHTEST - 1  # the lightest known mass with no rise
     while True:
         k = max(math.floor(guess / MASS_STEP_KG), unplanned + 1, _LIGHTEST)
         k = min(k, failing[2] - 1)
