@@ -201,3 +201,33 @@ def test_population_leads_with_peak_rms_speed_and_power_like_the_calculator() ->
     assert _number(line.select_one("[data-field=peak_nm]")) == round(knee["rated_peak_torque_nm"], 1)
     assert _number(line.select_one("[data-field=continuous_nm]")) == round(knee["rated_rms_torque_nm"], 1)
     assert _number(line.select_one("[data-field=speed_rpm]")) == round(knee["peak_speed_deg_s"] / 6, 1)
+
+
+def test_population_says_what_continuous_is_as_the_calculator_and_motors_do() -> None:
+    # "Continuous" is the rise's RMS here, as no duty cycle is given: the page says so beside
+    # the ratings, names whose RMS it is, and points to the duty cycle's, as /motors does.
+    query = "mass_min=40&mass_max=140&height_min=150&height_max=200&sex=male&pace=typical"
+    soup = BeautifulSoup(client.get(f"/population?{query}").text, "html.parser")
+    basis = soup.select_one("#actuator-answer [data-continuous]")
+    assert isinstance(basis, Tag)
+    assert basis["data-continuous"] == "rise"
+    note = soup.select_one("#results #continuous-basis")
+    assert isinstance(note, Tag)
+    words = " ".join(note.get_text().split())
+    assert "RMS over the rise" in words
+    assert "governing patient" in words
+    assert "duty cycle" in words
+    assert note.select_one("a[href^='/motors']") is not None
+    header = [" ".join(th.get_text().split()) for th in soup.select("#population-ratings thead th")]
+    assert "Rated RMS torque, over the rise" in header
+    api = client.post(
+        "/api/v1/population",
+        json={
+            "body_mass_kg": {"min": 40, "max": 140},
+            "height_m": {"min": 1.5, "max": 2.0},
+            "sexes": ["male"],
+        },
+    ).json()["joints"]
+    for joint, j in api.items():
+        cell = soup.select_one(f"#population-ratings tr[data-joint={joint}] [data-field=rated_rms_torque_nm]")
+        assert _number(cell) == round(j["rated_rms_torque_nm"], 1)
