@@ -6,7 +6,7 @@
 // - a unit switch never changes what was typed: beside the field, the typed value is shown
 //   in the other unit as you type (1 lb = 0.45359237 kg, 1 in = 2.54 cm), as the server
 //   writes it on a result page (app/web/units.py, conversions);
-// - only the height inputs of the chosen unit are shown;
+// - only the height inputs of the chosen unit are shown (on the population's form too);
 // - the explicit phase durations are shown only for "Explicit phase durations";
 // - after Calculate the answer (results or the values to check) takes the focus.
 // Wherever there is one (the calculator's results, a fit's settings sheet), a Print button
@@ -18,8 +18,9 @@
   var M_PER_IN = 0.0254;
   // A sizing page opened directly asks for the patient with the calculator's fields.
   var units = document.querySelector("form .patient-units");
+  // The population's ranges take the same units: only its heights' inputs are switched.
   var form = document.getElementById("calculator") || document.getElementById("fit") ||
-    (units && units.closest("form"));
+    (units && units.closest("form")) || document.getElementById("population");
   if (!form) { return; }
 
   // The field's text with a decimal comma read as a point, and its number; null if none.

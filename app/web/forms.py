@@ -22,7 +22,7 @@ from pydantic import BaseModel, ValidationError
 from app.contract.device import DeviceIn
 from app.contract.estimate import HEIGHT_LIMITS_M, EstimateRequest
 from app.contract.words import model_schema, page_message
-from app.web import slips
+from app.web import slips, units
 from app.web.device_form import device_field, device_request
 from app.web.form_fields import (
     BY_NAME,
@@ -165,7 +165,7 @@ def _range_message(name: str, values: Mapping[str, str]) -> str:
     An open end reads "above" or "below": the message offers only what the rule takes.
     """
     lo, hi = _limits(BY_NAME[name].path)
-    factor, unit = _display_unit(name, values)
+    factor, unit = display_unit(name, values)
     named = "the height" if name.startswith("height") else noun(name)
     if lo is not None and hi is not None and lo.inclusive and hi.inclusive:
         span = f"from {plain(lo.value / factor)} to {plain(hi.value / factor)}"
@@ -179,7 +179,7 @@ def _range_message(name: str, values: Mapping[str, str]) -> str:
     return f"Enter {named} {span} {unit}".strip() + "."
 
 
-def _display_unit(name: str, values: Mapping[str, str]) -> tuple[float, str]:
+def display_unit(name: str, values: Mapping[str, str]) -> tuple[float, str]:
     """Return (SI value per displayed unit, unit text) of field ``name`` as set in the form."""
     if name == "mass":
         return (KG_PER_LB, "lb") if values.get("mass_unit") == "lb" else (1.0, "kg")
@@ -246,7 +246,7 @@ def _height_m(form: Form) -> float | None:
         if feet is None and inches is None:
             form.refuse("height_ft", "Enter the height (feet and inches).")
             return None
-        return ((feet or 0.0) * 12.0 + (inches or 0.0)) * M_PER_IN
+        return units.feet_and_inches(feet, inches)
     value = form.number("height")
     if value is None:
         form.refuse("height", "Enter the height.")
@@ -256,7 +256,7 @@ def _height_m(form: Form) -> float | None:
     if question is not None:
         form.refuse("height", question)
         return None
-    return value * (0.01 if unit == "cm" else 1.0)
+    return units.metres(value, unit)
 
 
 def _put(target: dict[str, Any], path: str, value: float | str) -> None:
@@ -281,7 +281,7 @@ def _data(form: Form) -> dict[str, Any]:
     if mass is None:
         form.refuse("mass", "Enter the body mass.")
     else:
-        request["patient"]["body_mass_kg"] = mass * (KG_PER_LB if v["mass_unit"] == "lb" else 1.0)
+        request["patient"]["body_mass_kg"] = units.kilograms(mass, v["mass_unit"])
     height = _height_m(form)
     if height is not None:
         request["patient"]["height_m"] = height

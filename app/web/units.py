@@ -13,6 +13,21 @@ KG_PER_LB: Final = 0.45359237
 M_PER_IN: Final = 0.0254
 
 
+def kilograms(mass: float, unit: str) -> float:
+    """Return a body mass typed in ``unit`` ("kg" or "lb") in kilograms. [kg]"""
+    return mass * (KG_PER_LB if unit == "lb" else 1.0)
+
+
+def metres(height: float, unit: str) -> float:
+    """Return a length typed in ``unit`` ("cm" or "m") in metres. [m]"""
+    return height * (0.01 if unit == "cm" else 1.0)
+
+
+def feet_and_inches(feet: float | None, inches: float | None) -> float:
+    """Return a height typed in feet and inches (either left empty: None) in metres. [m]"""
+    return ((feet or 0.0) * 12.0 + (inches or 0.0)) * M_PER_IN
+
+
 def _feet_inches(metres: float) -> str:
     """Return a length in feet and inches to 0.1 in: "5 ft 8.9 in"."""
     tenths = round(metres / M_PER_IN * 10)  # whole tenths of an inch, so 11.96 in is 1 ft 0.0 in

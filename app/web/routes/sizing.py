@@ -6,6 +6,7 @@ its template; a refused value re-shows the form with the message beside the fiel
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any, Final, Literal
 
 from fastapi import APIRouter, Request, Response
@@ -13,7 +14,7 @@ from fastapi.concurrency import run_in_threadpool
 from fastapi.responses import HTMLResponse
 from pydantic import ValidationError
 
-from app.contract.estimate import HEIGHT_LIMITS_M, MASS_LIMITS_KG, EstimateRequest
+from app.contract.estimate import HEIGHT_LIMITS_M, EstimateRequest
 from app.contract.sizing import (
     SWEEP_LIMITS,
     PopulationRequest,
@@ -24,10 +25,10 @@ from app.contract.sizing import (
 from app.contract.words import model_schema, page_message
 from app.heavy import turn
 from app.service.sizing import population, population_rating, sweep
-from app.web import forms, sizing_charts, slips
+from app.web import forms, sizing_charts, slips, units
 from app.web.answer import of_population
 from app.web.device_form import SECTION_FIELDS, section_context
-from app.web.form_fields import PACE_LABELS, PACES, PHASE1_SHARE
+from app.web.form_fields import CHOICES, PACE_LABELS, PACES, PHASE1_SHARE
 from app.web.templating import page_context, render
 from estimator.body.anthropometry import DEFAULT_TABLE, TABLES
 from estimator.errors import InputError
@@ -40,22 +41,30 @@ Swept = Literal["body_mass_kg", "height_m"]
 #: Sweep spans around the patient, as shares of the patient's own value, within the contract's limits.
 SWEEP_SPANS: Final = {"body_mass_kg": (0.6, 1.4), "height_m": (0.85, 1.15)}
 POPULATION_DEFAULTS: Final = {"mass_min": "40", "mass_max": "140", "height_min": "150", "height_max": "200"}
+#: The heights' fields in feet and inches, shown for the height unit "ftin".
+POPULATION_FEET: Final = tuple(f"height_{end}_{part}" for end in ("min", "max") for part in ("ft", "in"))
 #: How messages name the population form's fields.
 POPULATION_NOUNS: Final = {
     "mass_min": "the lightest body mass",
     "mass_max": "the heaviest body mass",
     "height_min": "the shortest height",
     "height_max": "the tallest height",
+    **{
+        f"height_{end}_{part}": f"the {size} height's {unit}"
+        for end, size in (("min", "shortest"), ("max", "tallest"))
+        for part, unit in (("ft", "feet"), ("in", "inches"))
+    },
     "assist": "the assist level",
     "sf": "the safety factor",
     **{f"cap_{j}": f"the {j}'s rated peak torque" for j in JOINTS},
 }
 #: Population fields shown in another unit than the contract's: (contract unit per page unit, unit).
-POPULATION_UNITS: Final = {
-    "height_min": (0.01, "cm"),
-    "height_max": (0.01, "cm"),
-    "assist": (0.01, "%"),
-    **{f"cap_{j}": (1.0, "N·m") for j in JOINTS},
+#: The ranges' units are the technician's choice (:func:`app.web.forms.display_unit`).
+POPULATION_UNITS: Final = {"assist": (0.01, "%"), **{f"cap_{j}": (1.0, "N·m") for j in JOINTS}}
+#: Each range's kind, its contract field and its words, lowest end first.
+RANGES: Final = {
+    "mass": ("body_mass_kg", "body masses", "lightest"),
+    "height": ("height_m", "heights", "shortest"),
 }
 
 
@@ -115,9 +124,12 @@ def _population_request(
         x = forms.page_number(str(values.get(name, "")), POPULATION_NOUNS[name], name, errors)
         return None if x is None else x * scale
 
+    mass = {end: number(f"mass_{end}") for end in ("min", "max")}
     body: dict[str, Any] = {
-        "body_mass_kg": {"min": number("mass_min"), "max": number("mass_max")},
-        "height_m": {"min": number("height_min", 0.01), "max": number("height_max", 0.01)},
+        "body_mass_kg": {
+            k: None if m is None else units.kilograms(m, values["mass_unit"]) for k, m in mass.items()
+        },
+        "height_m": {end: _height(end, values, errors, number) for end in ("min", "max")},
         "sexes": values["sexes"],
         "anthropometry": values["table"],
         "paces": [
@@ -137,7 +149,9 @@ def _population_request(
     capacity = {j: number(f"cap_{j}") for j in JOINTS}
     if any(v is not None for v in capacity.values()):
         body["coverage"] = {j: v for j, v in capacity.items() if v is not None}
-    errors.update({q.name: q for q in _questions(values, body) if q.name not in errors})
+    assist = _assist_question(values, body)
+    if assist is not None:
+        errors.setdefault(assist.name, assist)
     device = forms.device_in(worn)
     errors.update(worn.errors)
     if errors:
@@ -147,33 +161,63 @@ def _population_request(
     try:
         return PopulationRequest.model_validate(body)
     except ValidationError as exc:
-        schema = model_schema(PopulationRequest)
         for err in exc.errors(include_url=False, include_input=False):
-            name = _population_field(tuple(str(p) for p in err["loc"]))
-            if name.startswith("height") and err["type"] == "value_error":  # the range's own check, in m
-                low, high = (f"{100 * x:g}" for x in HEIGHT_LIMITS_M)
-                message = f"Enter heights from {low} to {high} cm, the shortest first."
-            elif name.startswith("mass") and err["type"] == "value_error":
-                low, high = (f"{x:g}" for x in MASS_LIMITS_KG)
-                message = f"Enter body masses from {low} to {high} kg, the lightest first."
-            else:
-                scale, unit = POPULATION_UNITS.get(name, (1.0, None))
-                message = page_message(err, schema, POPULATION_NOUNS[name], scale, unit)
+            name, message = _population_refusal(err, values, body)
             errors.setdefault(name, message)
         return None
 
 
-def _questions(values: dict[str, Any], body: dict[str, Any]) -> list[slips.Question]:
-    """Return the questions the page asks before it computes: an assist or a height in another unit."""
+def _height(
+    end: str, values: dict[str, Any], errors: dict[str, str], number: Callable[[str], float | None]
+) -> float | None:
+    """Return the shortest (``end`` "min") or tallest height in metres, read in the unit chosen. [m]
+
+    Read as the calculator reads its patient's (:mod:`app.web.units`); a height typed in the
+    other unit is asked about (:func:`app.web.slips.height`). None when empty or refused.
+    """
+    name, unit = f"height_{end}", values["height_unit"]
+    if unit == "ftin":
+        feet, inches = number(f"{name}_ft"), number(f"{name}_in")
+        if f"{name}_ft" in errors or f"{name}_in" in errors:
+            return None
+        if feet is None and inches is None:
+            errors[f"{name}_ft"] = f"Enter {POPULATION_NOUNS[name]} (feet and inches)."
+            return None
+        return units.feet_and_inches(feet, inches)
+    value = number(name)
+    question = None if value is None else slips.height(name, value, unit, str(values[name]), HEIGHT_LIMITS_M)
+    if question is not None:
+        errors.setdefault(name, question)
+        return None
+    return None if value is None else units.metres(value, unit)
+
+
+def _assist_question(values: dict[str, Any], body: dict[str, Any]) -> slips.Question | None:
+    """Return the question the page asks before it computes of an assist typed as a fraction, if any."""
     assist = body["rating"].get("assist_fraction")
     noun = POPULATION_NOUNS["assist"]
-    asked = [None if assist is None else slips.percent("assist", noun, 100 * assist, values, lambda x: x > 0)]
-    for end in ("min", "max"):
-        height = body["height_m"][end]
-        if height is not None:
-            name = f"height_{end}"
-            asked.append(slips.height(name, 100.0 * height, "cm", str(values[name]), HEIGHT_LIMITS_M))
-    return [q for q in asked if q is not None]
+    return None if assist is None else slips.percent("assist", noun, 100 * assist, values, lambda x: x > 0)
+
+
+def _population_refusal(err: Any, values: dict[str, Any], body: dict[str, Any]) -> tuple[str, str]:
+    """Return the form field a contract refusal names, and its message in the page's words and units."""
+    loc = tuple(str(p) for p in err["loc"])
+    name = _population_field(loc)
+    kind = name.split("_")[0]
+    if kind not in RANGES:
+        scale, unit = POPULATION_UNITS.get(name, (1.0, None))
+        return name, page_message(err, model_schema(PopulationRequest), POPULATION_NOUNS[name], scale, unit)
+    key, plural, lowest = RANGES[kind]
+    scale, unit = forms.display_unit(kind, values)
+    if err["type"] == "value_error":  # the range's own check: within the limits, lowest first
+        lo, hi = SWEEP_LIMITS[key]
+        ends = body[key]
+        name = f"{kind}_{'max' if lo <= ends['min'] <= hi and not lo <= ends['max'] <= hi else 'min'}"
+        low, high = (forms.plain(x / scale) for x in (lo, hi))
+        message = f"Enter {plural} from {low} to {high} {unit}, the {lowest} first."
+    else:
+        message = page_message(err, model_schema(PopulationRequest), POPULATION_NOUNS[name], scale, unit)
+    return (f"{name}_ft" if kind == "height" and values["height_unit"] == "ftin" else name), message
 
 
 def _population_field(loc: tuple[str, ...]) -> str:
@@ -215,8 +259,10 @@ async def population_page(request: Request) -> Response:
     q = request.query_params
     submitted = "mass_min" in q
     values: dict[str, Any] = {name: q.get(name, default) for name, default in POPULATION_DEFAULTS.items()}
-    for name in ("assist", "sure_assist", "sf", *(f"cap_{j}" for j in JOINTS)):
+    for name in ("assist", "sure_assist", "sf", *POPULATION_FEET, *(f"cap_{j}" for j in JOINTS)):
         values[name] = q.get(name, "")
+    for name in ("mass_unit", "height_unit"):  # the calculator's choices, its default first
+        values[name] = q[name] if q.get(name) in CHOICES[name] else CHOICES[name][0]
     values["sexes"] = [s for s in q.getlist("sex") if s in ("female", "male")] or (
         [] if submitted else ["female", "male"]
     )
