@@ -28,15 +28,17 @@ from app.contract.estimate import EstimateRequest, RatingIn
 from app.contract.fit import Covered, FitRequest, FitResponse
 from app.contract.problems import FieldProblem, Problem, ProblemError, http_problem
 from app.contract.profiles import DeviceProfileOut, DeviceProfileVersionOut
-from app.contract.sizing import DutyCycleIn
+from app.contract.sizing import DutyCycleIn, SpeedPointOut
 from app.service import fit_words, profiles
 from app.service.estimate import device_of, finish, to_domain
 from app.service.files import rows_csv
-from app.service.sizing import to_motor
+from app.service.sizing import speed_point, to_motor
 from app.store import Store
 from estimator.errors import InputError
+from estimator.estimate.rating import Rating
 from estimator.fit import DeviceProfile, Fit, JointActuators, fit, setpoints
-from estimator.sizing.duty import DutyCycle
+from estimator.fit.fitting import rated_as
+from estimator.sizing.duty import DutyCycle, cycle
 
 #: A profile as one version has it: the current one, or one asked for.
 Stands = DeviceProfileOut | DeviceProfileVersionOut
@@ -130,6 +132,35 @@ def run(profile: Stands, req: FitRequest) -> FitAnswer:
     estimate = finish(estimate_request(profile, req, result), result.estimate)
     response = FitResponse.model_validate(_document(profile, result, estimate))
     return FitAnswer(response=response, fit=result, profile=profile, request=req)
+
+
+#: One actuator's figures at a joint, joint side with the safety factor: the joint, its peak
+#: torque and its continuous torque (RMS over the duty cycle) [N*m], its top speed [deg/s] and
+#: its peak power [W]; with the actuator's own rating (share, gearbox).
+ActuatorFigures = tuple[tuple[str, float, float, float, float], Rating]
+
+
+def actuator_figures(answer: FitAnswer) -> list[ActuatorFigures]:
+    """Return per powered joint one actuator's figures at the pace and assist asked for, and its rating.
+
+    Rated through that joint's own actuator (:meth:`estimator.fit.DeviceProfile.rating`), as its
+    checks are; the continuous torque is the RMS over the duty cycle asked for, as the motor
+    check's is (:func:`estimator.sizing.duty.cycle`, the rotor's inertia left to the checks).
+    """
+    result, duty = answer.fit, duty_of(answer.request.duty_cycle)
+    rows: list[ActuatorFigures] = []
+    for joint in result.joints:
+        rating = result.profile.rating(joint, answer.request.assist_fraction)
+        rated = rated_as(result.asked, rating)
+        rise, continuous = rated.ratings[joint], cycle(rated, duty).rated_cycle_rms_torque_nm[joint]
+        speed = result.asked.joints[joint].peak_speed_deg_s
+        rows.append(((joint, rise.rated_peak_torque_nm, continuous, speed, rise.rated_peak_power_w), rating))
+    return rows
+
+
+def speed_points(answer: FitAnswer) -> dict[str, SpeedPointOut | None]:
+    """Return per powered joint where its torque-speed check is found, as the motor check names it."""
+    return {joint: speed_point(j.at_speed) for joint, j in answer.fit.joints.items()}
 
 
 def fitted(store: Store, profile_id: str, req: FitRequest, version: int | None = None) -> FitAnswer:

@@ -17,14 +17,6 @@ CHECK_WORDS: Final = {
     "torque_speed": "torque at speed",
     "power_w": "power",
 }
-#: The unit each check's need and capacity are given in, at the motor shaft ("" for a share).
-CHECK_UNITS: Final = {
-    "peak_torque_nm": "N·m",
-    "cycle_rms_torque_nm": "N·m",
-    "speed_rpm": "rpm",
-    "torque_speed": "",
-    "power_w": "W",
-}
 #: Each limit of the fastest pace in words (docs/design/physics.md, Fastest pace a device can deliver).
 PACE_WORDS: Final = {
     "torque": "the actuators' peak torque",

@@ -175,7 +175,8 @@ def _duty(d: DutyCycleIn) -> DutyCycle:
     return DutyCycle(d.rises_per_hour, d.standing_dwell_s, d.include_sit_down)
 
 
-def _speed_point(point: SpeedPoint | None) -> SpeedPointOut | None:
+def speed_point(point: SpeedPoint | None) -> SpeedPointOut | None:
+    """Return the contract's form of a torque-speed check's instant (None stays None)."""
     if point is None:
         return None
     return SpeedPointOut(
@@ -220,7 +221,7 @@ def motor_check(req: MotorCheckRequest) -> MotorCheckResponse:
                     j: MotorJoint(
                         passes=(check := check_motor(result, duty, m, j)).passes,
                         checks={k: CheckOut(**vars(c)) for k, c in check.checks.items()},
-                        at_speed=_speed_point(check.at_speed),
+                        at_speed=speed_point(check.at_speed),
                     )
                     for j in JOINTS
                 },

@@ -47,15 +47,18 @@ class ActuatorLine:
     motor_speed_rpm: float | None = None
     #: Through the gearbox: motor peak power, None without one. [W]
     motor_power_w: float | None = None
+    #: The gearbox's ratio, motor turns per joint turn; None without one. [-]
+    gear_ratio: float | None = None
 
 
 @dataclass(frozen=True)
 class Answer:
-    """The lines of one result, with what "continuous" means on it and the rating behind them."""
+    """The lines of one result, with what "continuous" means on it and its safety factor."""
 
     lines: list[ActuatorLine]
     continuous: Literal["rise", "cycle"]
-    rating: Rating
+    #: The safety factor every line includes. [-]
+    safety_factor: float
 
     @property
     def continuous_words(self) -> str:
@@ -78,6 +81,7 @@ def _line(
         motor_continuous_nm=continuous_nm / through,
         motor_speed_rpm=motor_speed_rpm(speed_deg_s, n),
         motor_power_w=motor_power_w(power_w, rating.gear_efficiency),
+        gear_ratio=n,
     )
 
 
@@ -88,7 +92,7 @@ Figures = tuple[str, float, float, float, float]
 
 def _answer(rows: Iterable[Figures], continuous: Literal["rise", "cycle"], rating: Rating) -> Answer:
     """Return the answer of each joint's figures, ``continuous`` naming what the RMS is over."""
-    return Answer([_line(*row, rating) for row in rows], continuous, rating)
+    return Answer([_line(*row, rating) for row in rows], continuous, rating.safety_factor)
 
 
 def of_estimate(response: EstimateResponse, rating: Rating) -> Answer:
@@ -132,3 +136,12 @@ def of_motor_check(response: MotorCheckResponse, rating: Rating) -> Answer:
         for n, c in ((n, response.cycle.joints[n]) for n in JOINTS)
     ]
     return _answer(rows, "cycle", rating)
+
+
+def of_fit(rows: Iterable[tuple[Figures, Rating]], safety_factor: float) -> Answer:
+    """Return the answer of a device's fit: each powered joint through its own actuator's rating.
+
+    ``rows`` are :func:`app.service.fit.actuator_figures`: a fit is checked over a duty cycle,
+    so continuous is the cycle's RMS, as on the motor check.
+    """
+    return Answer([_line(*figures, rating) for figures, rating in rows], "cycle", safety_factor)

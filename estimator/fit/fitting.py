@@ -47,7 +47,7 @@ from estimator.fit.profile import DeviceProfile, JointActuators
 from estimator.joints import JOINTS
 from estimator.motion.scenario import Scenario
 from estimator.simulate import Controller, Simulation, simulate
-from estimator.sizing.duty import Check, DutyCycle, Motor, check_motor, dwells
+from estimator.sizing.duty import Check, DutyCycle, Motor, SpeedPoint, check_motor, dwells
 
 #: Paces are set in steps of this: a device's fastest is rounded up to the next one. [s]
 SETTINGS_STEP_S: Final = 0.01
@@ -76,6 +76,8 @@ class JointFit:
     rated_peak_torque_nm: float
     #: What one actuator gives at the joint: motor peak x gear ratio x efficiency. [N*m]
     capacity_nm: float
+    #: Where the torque-speed check is found: the instant closest to the motor's line.
+    at_speed: SpeedPoint | None = None
 
 
 @dataclass(frozen=True)
@@ -114,6 +116,8 @@ class Fit:
     settings: Settings
     #: The patient wearing the device at the settings.
     estimate: Estimate
+    #: The patient wearing the device at the requested pace and assist: the joints' checks'.
+    asked: Estimate
     #: The closed-loop rise at the settings, when asked for (needs Pinocchio).
     closed_loop: Simulation | None = None
 
@@ -182,6 +186,7 @@ def fit(
             else all(worst_margin(one, assist) >= 0.0 for one in paced),
         ),
         estimate=chosen,
+        asked=asked,
         closed_loop=_closed_loop(profile, chosen, controller, sample_rate_hz) if closed_loop else None,
     )
 
@@ -203,6 +208,7 @@ def joint_fit(
         leg_share=rating.leg_share,
         rated_peak_torque_nm=rate(result.joints[joint], rating).rated_peak_torque_nm,
         capacity_nm=profile.capacity_nm(joint),
+        at_speed=check.at_speed,
     )
 
 

@@ -25,8 +25,9 @@ from app.contract.problems import MEDIA_TYPE, FieldProblem, Problem, invalid
 from app.heavy import in_thread
 from app.service import fit
 from app.service.files import attachment
-from app.service.fit_words import CHECK_UNITS, CHECK_WORDS, ENTER_MASS, PACE_WORDS
-from app.web import fit_form, form_fields, units
+from app.service.fit_words import CHECK_WORDS, ENTER_MASS, PACE_WORDS
+from app.web import fit_form, form_fields, units, verdicts
+from app.web.answer import of_fit
 from app.web.templating import TEMPLATES, page_context
 
 router = APIRouter(include_in_schema=False)
@@ -61,8 +62,12 @@ def _context(
         problem=shown.problem,
         result=None if answer is None else answer.response,
         limited_by=[] if answer is None else fit.pace_limited_by(answer.response),
+        actuators=None
+        if answer is None
+        else of_fit(fit.actuator_figures(answer), answer.fit.profile.safety_factor),
+        at_speed={} if answer is None else fit.speed_points(answer),
+        check_verdict=verdicts.verdict,
         check_words=CHECK_WORDS,
-        check_units=CHECK_UNITS,
         pace_words=PACE_WORDS,
         printed_at=datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC"),
     )

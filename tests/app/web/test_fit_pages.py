@@ -10,7 +10,7 @@ from __future__ import annotations
 import logging
 import re
 from collections.abc import Iterator
-from typing import Any
+from typing import Any, Final
 
 import pytest
 from bs4 import BeautifulSoup, Tag
@@ -67,6 +67,20 @@ def _number(text: str, after: str = "") -> float:
     found = re.search(r"-?\d+(?:\.\d+)?", text.split(after, 1)[1] if after else text)
     assert found is not None, text
     return float(found.group(0))
+
+
+def _field(tag: Tag, name: str) -> float:
+    """Return the number of the element of ``tag`` whose data-field is ``name``."""
+    found = tag.select_one(f"[data-field={name}]")
+    assert found is not None, name
+    return _number(found.get_text())
+
+
+def _at_speed(text: str) -> tuple[float, float, float]:
+    """Return (torque given [N*m], speed [rpm], torque needed [N*m]) of a torque-at-speed verdict."""
+    found = re.fullmatch(r"Torque at speed: gives ([\d.]+) N·m at ([\d.]+) rpm, needs ([\d.]+) N·m", text)
+    assert found is not None, text
+    return float(found[1]), float(found[2]), float(found[3])
 
 
 def _api(client: TestClient, profile_id: str, body: dict[str, Any]) -> dict[str, Any]:
@@ -149,7 +163,11 @@ def test_a_weak_knee_fails_with_its_numbers_and_the_settings_that_fit(
     assert isinstance(knee, Tag)
     assert knee["data-pass"] == "false"
     assert "short" in _text(knee, "[data-field=margin]")  # type: ignore[arg-type]
-    assert _number(_text(knee, "[data-field=margin]")) == round(-100 * api["joints"]["knee"]["margin"])  # type: ignore[arg-type]
+    # the shortfall in numbers, where the motor is closest to its line (the torque at speed)
+    assert api["joints"]["knee"]["limiting"] == "torque_speed"
+    gives, rpm, needs = _at_speed(_text(knee, "[data-field=limiting]"))  # type: ignore[arg-type]
+    assert needs > gives > 0
+    assert rpm > 0
     assert _text(knee, "[data-field=joint_torque]").endswith("gives 25.5 N·m")  # type: ignore[arg-type]
     assigned = api["settings"]["assist_fraction"]
     assert _text(soup, "#fit-settings [data-field=assist_fraction]").startswith(f"{100 * assigned:.0f} %")
@@ -277,3 +295,61 @@ def test_the_access_log_names_the_path_alone(
     lines = [r.getMessage() for r in caplog.records if r.name == ACCESS_LOG.name]
     assert len(lines) >= 4
     assert [line for line in lines if "73.4567" in line or "mass" in line] == []
+
+
+def test_the_fit_leads_with_the_answer_line_per_actuator(client: TestClient, knee_hip: str) -> None:
+    soup = _soup(client, f"/devices/{knee_hip}/fit", PATIENT)
+    api = _api(client, knee_hip, {"patient": MAN})
+    results = soup.select_one("#fit-results")
+    assert isinstance(results, Tag)
+    first = results.find("section")
+    assert isinstance(first, Tag)
+    assert first.get("id") == "actuator-answer"
+    lines = {str(li["data-joint"]): li for li in first.select("li[data-joint]")}
+    assert list(lines) == list(api["joints"]) == ["knee", "hip"]  # the powered joints, each actuator
+    # It fits as asked, so the estimate at the settings is the patient as asked; one actuator per
+    # joint on each leg carries the estimate's share (per leg worn).
+    estimate = api["estimate"]["joints"]
+    drive = KNEE_HIP["actuators"]["knee"]["motor"]
+    through = drive["gear_ratio"] * drive["gear_efficiency"]
+    for joint, line in lines.items():
+        e = estimate[joint]
+        assert _field(line, "peak_nm") == round(api["joints"][joint]["rated_peak_torque_nm"], 1)
+        assert _field(line, "peak_nm") == round(e["rated_peak_torque_nm"], 1)
+        assert _field(line, "speed_rpm") == round(e["peak_speed_deg_s"] / 6, 1)
+        assert _field(line, "power_w") == round(e["rated_peak_power_w"])
+        motor_peak = _field(line, "motor_peak_nm")
+        assert motor_peak == round(e["rated_peak_torque_nm"] / through, 3)
+        assert f"through the {drive['gear_ratio']:g}:1 gearbox" in " ".join(line.get_text().split())
+    basis = first.select_one("[data-continuous]")
+    assert isinstance(basis, Tag)
+    assert basis["data-continuous"] == "cycle"  # a fit is checked over its duty cycle
+    assert "safety factor 1.5 included" in " ".join(first.get_text().split())
+
+
+#: A knee drive a fifth of a per cent short of the default man at its torque-speed line
+#: (found through the API: 1.328 N·m peak at 100000 rpm, the torque-speed share 1.0019).
+NEAR_DRIVE: Final = {
+    **KNEE_HIP["actuators"]["knee"]["motor"],
+    "name": "near drive",
+    "peak_torque_nm": 1.328,
+    "max_speed_rpm": 100000.0,
+}
+
+
+def test_a_near_miss_fails_in_numbers_never_as_0_percent_short(client: TestClient) -> None:
+    near = weak(
+        name="Near-miss knee", actuators={"knee": {"motor": NEAR_DRIVE}, "hip": KNEE_HIP["actuators"]["hip"]}
+    )
+    r = client.post(DEVICES, json=near)
+    assert r.status_code == 201, r.text
+    profile_id = str(r.json()["id"])
+    api = _api(client, profile_id, {"patient": MAN})["joints"]["knee"]
+    assert not api["passes"]
+    assert -0.005 < api["margin"] < 0  # "0 % short" to a whole per cent
+    knee = _soup(client, f"/devices/{profile_id}/fit", PATIENT).select_one("#fit-joints tr[data-joint=knee]")
+    assert isinstance(knee, Tag)
+    assert knee["data-pass"] == "false"
+    assert re.search(r"\d\s*%", _text(knee, "[data-field=margin]")) is None  # type: ignore[arg-type]
+    gives, _, needs = _at_speed(_text(knee, "[data-field=limiting]"))  # type: ignore[arg-type]
+    assert needs > gives
