@@ -289,7 +289,8 @@ def angle_chart(
     modelled: dict[str, Sequence[float]],
 ) -> AngleChart:
     """Return the chart of each joint angle [deg], recorded and modelled, against time [s]."""
-    width, panel, left, right, top, gap = 640, 110, 64, 16, 12, 30
+    # The right margin keeps the last time tick's label inside at twice its size.
+    width, panel, left, right, top, gap = 640, 110, 64, 30, 12, 30
     t_end = max(recorded_t[-1], modelled_t[-1])
 
     def x_of(x: float) -> float:
@@ -356,7 +357,8 @@ def limit_chart(
 
     ``None`` (a joint the seat holds) leaves the point out.
     """
-    width, panel, left, right, top, gap = 640, 110, 64, 16, 12, 30
+    # The right margin keeps the last time tick's label inside at twice its size.
+    width, panel, left, right, top, gap = 640, 110, 64, 30, 12, 30
     t_end = float(time_s[-1]) or 1.0
 
     def x_of(x: float) -> float:

@@ -32,7 +32,9 @@ def sweep_chart(
 
     A joint's ``None`` (no estimate there) leaves its point out; ``marker_x`` marks the patient.
     """
-    width, height, left, right, top, bottom = 640, 300, 64, 110, 14, 46
+    # Room for labels at twice their size (static/app.css): the torque axis's title above the
+    # plot, the measure's ticks well below it, the legend beside it.
+    width, height, left, right, top, bottom = 640, 340, 64, 130, 60, 72
     values = [v for s in series.values() for v in s if v is not None] or [0.0]
     lo, hi = 0.0, max(values) * 1.08 or 1.0
     x0, x1 = min(x), max(x)
@@ -83,7 +85,8 @@ def heatmap(
 
     ``limit`` (per height, kg) draws the heaviest patient a given motor covers.
     """
-    width, height, left, right, top, bottom = 440, 300, 58, 90, 14, 44
+    # Room for labels at twice their size, as for the sweep: the mass axis's title above the plot.
+    width, height, left, right, top, bottom = 440, 360, 58, 120, 60, 72
     n_m, n_h = len(masses), len(heights)
     flat = [v for row in values for v in row]
     lo, hi = min(flat), max(flat)
