@@ -4,9 +4,12 @@ opened directly (item 1)."""
 
 from __future__ import annotations
 
+import unicodedata
 import urllib.parse
 from pathlib import Path
 from typing import Any
+
+import pytest
 
 from tests.app.web import chromium, test_browser
 
@@ -72,3 +75,39 @@ def test_a_sizing_page_switches_the_height_inputs_with_the_unit(page: Any, serve
     page.fill("#mass", "160")
     page.check("input[name=mass_unit][value=lb]")
     assert page.inner_text("#mass-conversion") == "160 lb = 72.6 kg"
+
+
+@pytest.mark.parametrize(
+    "query",
+    [{"mass": "200", "height": "175", "sex": "male", "gear": "100", "seat": "45"}, test_browser.WORST],
+    ids=["issue-18", "every-warning"],
+)
+def test_the_report_prints_the_engineering_detail_after_the_answer(
+    page: Any, server: str, tmp_path: Path, query: dict[str, str]
+) -> None:
+    # The equations, the sensitivity and the pendulum models are printed, not dropped: after the
+    # answer and the assumptions, in type no smaller than 8 pt, and still on two A4 pages.
+    page.goto(f"{server}/?{urllib.parse.urlencode(query)}")
+    page.wait_for_selector("#results")
+    tip = page.inner_text("#simpler-models [data-field=tip_ankle_peak_nm]")
+    pages = chromium.printed(page, tmp_path)
+    assert len(pages) <= 2
+    # NFKC: the PDF's ligatures ("ﬀ") read as their letters
+    text = unicodedata.normalize("NFKC", " ".join(" ".join(p.extract_text() for p in pages).split()))
+    headings = (
+        "The answer: what each actuator must give",
+        "Inputs and assumptions",
+        "The simple equation, with this patient's numbers",
+        "If the patient were different",
+        "Simpler models on the same motion",
+    )
+    found = [text.find(h) for h in headings]
+    assert -1 not in found, list(zip(headings, found, strict=True))
+    assert found == sorted(found)
+    assert "Telescopic inverted pendulum (Papa & Cappozzo 1999)" in text
+    assert tip in text
+    smallest = page.evaluate(
+        "() => Math.min(...[...document.querySelectorAll('section.simpler *')]"
+        ".filter(e => e.getClientRects().length).map(e => parseFloat(getComputedStyle(e).fontSize)))"
+    )
+    assert smallest >= 8 * 4 / 3 - 0.01  # 8 pt in CSS px
