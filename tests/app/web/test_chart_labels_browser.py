@@ -12,6 +12,8 @@ import pytest
 
 from tests.app.web import chromium
 
+pytestmark = pytest.mark.browser
+
 RESULT = "/?mass=75&height=175&sex=male"
 #: 8 pt in CSS px (1 pt = 4/3 px); an A4 page less the report's 12 mm side margins, in CSS px.
 PRINT_MIN_PX, A4_CONTENT_PX = 8 * 4 / 3, 703

@@ -13,6 +13,8 @@ import pytest
 
 from tests.app.web import chromium, test_browser
 
+pytestmark = pytest.mark.browser
+
 
 def test_every_printed_page_says_its_number_and_whose_report_it_is(
     page: Any, server: str, tmp_path: Path
