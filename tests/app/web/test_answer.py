@@ -11,6 +11,13 @@ from app.main import app
 
 client = TestClient(app)
 QUERY = {"mass": "75", "mass_unit": "kg", "height": "175", "height_unit": "cm", "sex": "male"}
+#: A population on the page, and the same through the API.
+POPULATION_QUERY = "mass_min=40&mass_max=140&height_min=150&height_max=200&sex=male&pace=typical"
+POPULATION = {
+    "body_mass_kg": {"min": 40, "max": 140},
+    "height_m": {"min": 1.5, "max": 2.0},
+    "sexes": ["male"],
+}
 
 
 def _soup(query: dict[str, str]) -> BeautifulSoup:
@@ -146,8 +153,7 @@ def test_motors_leads_with_the_answer_and_names_continuous_as_the_calculator_doe
 
 
 def test_population_gives_each_joints_coverage_and_names_the_one_that_limits() -> None:
-    query = "mass_min=40&mass_max=140&height_min=150&height_max=200&sex=male&pace=typical"
-    r = client.get(f"/population?{query}&cap_ankle=400&cap_knee=150&cap_hip=400")
+    r = client.get(f"/population?{POPULATION_QUERY}&cap_ankle=400&cap_knee=150&cap_hip=400")
     assert r.status_code == 200, r.text[:500]
     soup = BeautifulSoup(r.text, "html.parser")
     lines = {str(li["data-joint"]): li for li in soup.select("#coverage-joints li")}
@@ -156,12 +162,7 @@ def test_population_gives_each_joints_coverage_and_names_the_one_that_limits() -
     assert "the joint that limits" in lines["knee"].get_text()
     api = client.post(
         "/api/v1/population",
-        json={
-            "body_mass_kg": {"min": 40, "max": 140},
-            "height_m": {"min": 1.5, "max": 2.0},
-            "sexes": ["male"],
-            "coverage": {"ankle": 400, "knee": 150, "hip": 400},
-        },
+        json={**POPULATION, "coverage": {"ankle": 400, "knee": 150, "hip": 400}},
     ).json()["coverage"]
     assert api["limiting_joint"] == "knee"
     # the knee alone limits here, so the whole motor covers what the knee's rating covers
@@ -171,16 +172,8 @@ def test_population_gives_each_joints_coverage_and_names_the_one_that_limits() -
 
 
 def test_population_leads_with_peak_rms_speed_and_power_like_the_calculator() -> None:
-    query = "mass_min=40&mass_max=140&height_min=150&height_max=200&sex=male&pace=typical"
-    soup = BeautifulSoup(client.get(f"/population?{query}").text, "html.parser")
-    api = client.post(
-        "/api/v1/population",
-        json={
-            "body_mass_kg": {"min": 40, "max": 140},
-            "height_m": {"min": 1.5, "max": 2.0},
-            "sexes": ["male"],
-        },
-    ).json()["joints"]
+    soup = BeautifulSoup(client.get(f"/population?{POPULATION_QUERY}").text, "html.parser")
+    api = client.post("/api/v1/population", json=POPULATION).json()["joints"]
     knee = api["knee"]
     g = knee["governing_patient"]
     # the governing patient's own estimate gives the same RMS, speed and power
@@ -206,8 +199,7 @@ def test_population_leads_with_peak_rms_speed_and_power_like_the_calculator() ->
 def test_population_says_what_continuous_is_as_the_calculator_and_motors_do() -> None:
     # "Continuous" is the rise's RMS here, as no duty cycle is given: the page says so beside
     # the ratings, names whose RMS it is, and points to the duty cycle's, as /motors does.
-    query = "mass_min=40&mass_max=140&height_min=150&height_max=200&sex=male&pace=typical"
-    soup = BeautifulSoup(client.get(f"/population?{query}").text, "html.parser")
+    soup = BeautifulSoup(client.get(f"/population?{POPULATION_QUERY}").text, "html.parser")
     basis = soup.select_one("#actuator-answer [data-continuous]")
     assert isinstance(basis, Tag)
     assert basis["data-continuous"] == "rise"
@@ -220,14 +212,7 @@ def test_population_says_what_continuous_is_as_the_calculator_and_motors_do() ->
     assert note.select_one("a[href^='/motors']") is not None
     header = [" ".join(th.get_text().split()) for th in soup.select("#population-ratings thead th")]
     assert "Rated RMS torque, over the rise" in header
-    api = client.post(
-        "/api/v1/population",
-        json={
-            "body_mass_kg": {"min": 40, "max": 140},
-            "height_m": {"min": 1.5, "max": 2.0},
-            "sexes": ["male"],
-        },
-    ).json()["joints"]
+    api = client.post("/api/v1/population", json=POPULATION).json()["joints"]
     for joint, j in api.items():
         cell = soup.select_one(f"#population-ratings tr[data-joint={joint}] [data-field=rated_rms_torque_nm]")
         assert _number(cell) == round(j["rated_rms_torque_nm"], 1)
