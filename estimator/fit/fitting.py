@@ -51,7 +51,7 @@ from estimator.joints import JOINTS
 from estimator.mechanics.dynamics import FloatArray
 from estimator.motion.scenario import Scenario
 from estimator.simulate import Controller, Simulation, simulate
-from estimator.sizing.duty import Check, DutyCycle, Motor, dwells, judged
+from estimator.sizing.duty import Check, DutyCycle, Motor, SpeedPoint, closest_to_line, dwells, judged
 
 #: Paces are set in steps of this: a device's fastest is rounded up to the next one. [s]
 SETTINGS_STEP_S: Final = 0.01
@@ -80,6 +80,8 @@ class JointFit:
     rated_peak_torque_nm: float
     #: What one actuator gives at the joint: motor peak x gear ratio x efficiency. [N*m]
     capacity_nm: float
+    #: Where the torque-speed check is found: the instant closest to the motor's line.
+    at_speed: SpeedPoint | None = None
 
 
 @dataclass(frozen=True)
@@ -118,6 +120,8 @@ class Fit:
     settings: Settings
     #: The patient wearing the device at the settings.
     estimate: Estimate
+    #: The patient wearing the device at the requested pace and assist: the joints' checks'.
+    asked: Estimate
     #: The closed-loop rise at the settings, when asked for (needs Pinocchio).
     closed_loop: Simulation | None = None
 
@@ -168,9 +172,7 @@ def fit(
     most = max_assist(loads)
     t2, assist, paced = _pace_and_assist(profile, scenario, duty, fastest.device, most, assist_fraction)
     asked, chosen = _estimates(profile, request, t2, assist)
-    needs = [one.needs(np.array([scenario.phase2_duration_s]), assist_fraction) for one in loads]
-    joints = {one.joint: joint_fit(profile, asked, one, need) for one, need in zip(loads, needs, strict=True)}
-    worst = min(least(one.margins_of(need)) for one, need in zip(loads, needs, strict=True))
+    joints, worst = _checks(profile, asked, loads)
     as_asked = (t2, assist) == (request.phase2_duration_s, assist_fraction)
     return Fit(
         profile=profile,
@@ -188,19 +190,42 @@ def fit(
             else all(worst_margin(one, assist) >= 0.0 for one in paced),
         ),
         estimate=chosen,
+        asked=asked,
         closed_loop=_closed_loop(profile, chosen, controller, sample_rate_hz) if closed_loop else None,
     )
 
 
+def _checks(
+    profile: DeviceProfile, result: Estimate, loads: list[JointLoads]
+) -> tuple[dict[str, JointFit], float]:
+    """Return per powered joint its checks at ``result``'s pace and assist, and the worst margin. [-]
+
+    From the powered joints' ``loads`` at that pace: one reduction of their shaft's samples
+    (:meth:`JointLoads.samples`) gives both.
+    """
+    assist = result.request.rating.assist_fraction
+    joints, worst = {}, math.inf
+    for one in loads:
+        samples = one.samples(np.array([result.scenario.phase2_duration_s]), assist)
+        needs = one.needs_of(samples)
+        joints[one.joint] = joint_fit(profile, result, one, needs, closest_to_line(samples, one.motor))
+        worst = min(worst, least(one.margins_of(needs)))
+    return joints, worst
+
+
 def joint_fit(
-    profile: DeviceProfile, result: Estimate, loads: JointLoads, needs: dict[str, FloatArray]
+    profile: DeviceProfile,
+    result: Estimate,
+    loads: JointLoads,
+    needs: dict[str, FloatArray],
+    at_speed: SpeedPoint | None = None,
 ) -> JointFit:
     """Return the motor check of one actuator at ``loads``' joint of ``result``'s patient.
 
     ``needs`` are ``loads``' at the request's pace and assist (:meth:`JointLoads.needs`):
     :func:`estimator.sizing.duty.check_motor`'s needs of that estimate, from the same
     reduction of the same moments, the rise's lines scaled (module notes of
-    :mod:`estimator.fit.loads`).
+    :mod:`estimator.fit.loads`); ``at_speed`` where the torque-speed check is found.
     """
     joint, assist = loads.joint, result.request.rating.assist_fraction
     rating = profile.rating(joint, assist)
@@ -216,6 +241,7 @@ def joint_fit(
         leg_share=rating.leg_share,
         rated_peak_torque_nm=rate(result.joints[joint], rating).rated_peak_torque_nm,
         capacity_nm=profile.capacity_nm(joint),
+        at_speed=at_speed,
     )
 
 

@@ -182,20 +182,27 @@ class JointLoads:
         "torque_speed" a share of 1), "power_w" only with a power limit, NaN cycle RMS where
         the cycle leaves no time to sit.
         """
+        return self.needs_of(self.samples(phase2_s, assist))
+
+    def needs_of(self, samples: ShaftSamples) -> dict[str, FloatArray]:
+        """Return each check's need of ``samples`` (:meth:`samples`), as :meth:`needs`. (k,) each"""
+        return shaft_needs(samples, self.motor, self.duty)
+
+    def samples(self, phase2_s: FloatArray, assist: float) -> ShaftSamples:
+        """Return the shaft's samples at each phase-2 duration ``phase2_s`` (k,), at ``assist``: k rises."""
         t1 = self.scenario.phase1_duration_s
         x1, r1, w1 = self.shaft(1, np.array([t1]))
         x2, r2, w2 = self.shaft(2, phase2_s)
         s1, s2 = (ph.s for ph in self.scenario.unit.phases)
         stand, seat = self.still_moments
         load = self.load * assist
-        samples = ShaftSamples(
+        return ShaftSamples(
             torque=[assist * x1 - r1, assist * x2 - r2],
             omega=[w1, w2],
             time=[s1 * t1, s2 * phase2_s[:, None]],
             still=(np.asarray(stand * load), np.asarray(seat * load)),
             duration_s=t1 + phase2_s,
         )
-        return shaft_needs(samples, self.motor, self.duty)
 
     def capacities(self) -> dict[str, float]:
         """Return each check's capacity, as check_motor's (motor shaft; "torque_speed" 1)."""

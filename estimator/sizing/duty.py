@@ -246,9 +246,9 @@ class MotorCheck:
 
 
 def closest_to_line(samples: ShaftSamples, motor: Motor) -> SpeedPoint:
-    """Return the instant of one rise's ``samples`` that takes the largest share of the torque-speed line."""
-    torque = np.abs(np.concatenate(samples.torque))
-    omega = np.concatenate(samples.omega)
+    """Return the instant of one rise's ``samples`` (or a batch of one) nearest the torque-speed line."""
+    torque = np.abs(np.concatenate(samples.torque, axis=-1)).ravel()
+    omega = np.concatenate(samples.omega, axis=-1).ravel()
     k = int(np.argmax(speed_share(torque, omega, motor)))
     available = speed_limited_torque(motor.peak_torque_nm, motor.max_speed_rpm, float(omega[k]))
     return SpeedPoint(float(omega[k] * RPM_PER_RAD_S), float(torque[k]), float(available))
