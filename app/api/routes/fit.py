@@ -5,16 +5,16 @@ The device and its actuators come from the stored profile (its current version, 
 ``Accept: text/csv`` the planned rise at the settings as the controller's setpoints. A fit
 takes some tens of milliseconds of a core (a patient never seen), so it runs in a worker
 thread, one at a time per worker (:func:`app.heavy.in_thread`: the interpreter's lock runs it
-anyway); with ``closed_loop`` it also simulates the rise and first waits for a heavy-work
-turn, as a simulation does.
+anyway); with ``closed_loop`` it also simulates the rise (half a second), so it runs as a
+simulation does: in a heavy-work turn, in the thread pool, not holding the fits' one thread.
 """
 
 from __future__ import annotations
 
-from contextlib import nullcontext
 from typing import Annotated
 
 from fastapi import APIRouter, Query, Request, Response
+from fastapi.concurrency import run_in_threadpool
 
 from app.api.responses import BUSY_RESPONSE, answer_type, csv_download, json_or_csv, problem
 from app.api.routes.devices import NOT_FOUND, ProfileId, StoreDep
@@ -52,7 +52,10 @@ async def fit_profile(
 ) -> FitResponse | Response:
     """Return the stored profile fitted to the patient, or its setpoints as CSV when asked for."""
     kind = answer_type(request)
-    async with turn(request) if body.closed_loop else nullcontext():
+    if body.closed_loop:  # a simulation's work: a heavy turn, not the lock-bound fits' thread
+        async with turn(request):
+            answer = await run_in_threadpool(fit.fitted, store, profile_id, body, version)
+    else:
         answer = await in_thread(request, fit.fitted, store, profile_id, body, version)
     if kind == "text/csv":
         text = await in_thread(request, fit.setpoints_csv, answer, body.control_rate_hz)

@@ -287,3 +287,24 @@ def test_the_closed_loop_gives_the_simulations_verdict(shared: TestClient) -> No
     assert answer["verdict"] == "fits"
     long = {**FIT, "closed_loop": True, "control_rate_hz": 5000, "motion": {"phase2_duration_s": 20}}
     refused(shared.post(f"{DEVICES}/{_stored(shared)}/fit", json=long), 422, "control_rate_hz")
+
+
+@pytest.mark.pinocchio
+@pytest.mark.parametrize("closed_loop", [False, True])
+def test_a_closed_loop_fit_leaves_the_fits_thread_to_the_others(
+    shared: TestClient, monkeypatch: pytest.MonkeyPatch, closed_loop: bool
+) -> None:
+    """A closed-loop fit (half a second) runs in a heavy turn, not in the fits' one thread."""
+    from app.service import fit as service
+
+    threads = shared.app.state.heavy.threads  # type: ignore[attr-defined]
+    held: list[float] = []
+    fitted = service.fitted
+
+    def watched(*args: Any) -> Any:
+        held.append(threads.borrowed_tokens)
+        return fitted(*args)
+
+    monkeypatch.setattr(service, "fitted", watched)
+    _fit(shared, _stored(shared), {**FIT, "closed_loop": closed_loop})
+    assert held == [0 if closed_loop else 1]
