@@ -17,6 +17,8 @@ Savepoints / Transactional DDL".
 
 from __future__ import annotations
 
+import sqlite3
+import time
 from pathlib import Path
 from typing import Any, Final
 
@@ -27,6 +29,8 @@ from sqlalchemy.engine import URL, Connection, make_url
 SQLITE_FILE: Final = "sts-torque.sqlite3"
 #: How long an SQLite writer waits for another to finish before giving up. [ms]
 BUSY_TIMEOUT_MS: Final = 15_000
+#: How long a connection waits before it asks again for the write-ahead log (a new file's). [s]
+WAL_RETRY_S: Final = 0.01
 #: The execution option a write transaction carries (SQLite: BEGIN IMMEDIATE).
 WRITE: Final = "sts_write"
 #: Driver names taken as psycopg 3: what a PostgreSQL URL says when it names no driver.
@@ -58,14 +62,30 @@ def _sqlite_connect(dbapi_connection: Any, _: Any) -> None:
     # Python's sqlite3 begins no transaction of its own; _sqlite_begin does.
     dbapi_connection.isolation_level = None
     cursor = dbapi_connection.cursor()
-    for pragma in (
-        f"busy_timeout = {BUSY_TIMEOUT_MS}",
-        "journal_mode = WAL",
-        "synchronous = FULL",
-        "foreign_keys = ON",
-    ):
+    cursor.execute(f"PRAGMA busy_timeout = {BUSY_TIMEOUT_MS}")
+    _write_ahead_log(cursor)
+    for pragma in ("synchronous = FULL", "foreign_keys = ON"):
         cursor.execute(f"PRAGMA {pragma}")
     cursor.close()
+
+
+def _write_ahead_log(cursor: Any) -> None:
+    """Put the database in WAL mode, waiting up to the busy timeout for the lock that takes.
+
+    A new file's switch needs it alone, and SQLite answers "database is locked" at once, without
+    the busy timeout's wait, to a connection that asks while another switches (workers starting
+    together on a new database: 6 in 60 starts of four failed so). Once the file is in WAL mode
+    the pragma only reads it.
+    """
+    deadline = time.monotonic() + BUSY_TIMEOUT_MS / 1000
+    while True:
+        try:
+            cursor.execute("PRAGMA journal_mode = WAL")
+            return
+        except sqlite3.OperationalError as exc:
+            if "locked" not in str(exc) or time.monotonic() > deadline:
+                raise
+            time.sleep(WAL_RETRY_S)
 
 
 def _sqlite_begin(connection: Connection) -> None:

@@ -45,6 +45,21 @@ def test_workers_starting_together_migrate_once(database_url: str) -> None:
         s.close()
 
 
+def test_workers_starting_together_on_new_sqlite_files_all_start(tmp_path: Path) -> None:
+    """Four workers opening a new file at once: each waits for the one switching it to WAL.
+
+    SQLite refuses that switch at once, without the busy timeout, to a second connection;
+    before the store waited for it, some 1 start in 10 of four failed "database is locked".
+    """
+    for n in range(100):
+        stores = [Store(database_url(None, tmp_path / str(n))) for _ in range(4)]
+        with ThreadPoolExecutor(4) as pool:
+            list(pool.map(lambda s: s.migrate(), stores))
+        assert current(stores[0].engine) == head()
+        for s in stores:
+            s.close()
+
+
 def test_the_default_database_is_a_file_in_the_data_folder_made_when_needed(tmp_path: Path) -> None:
     folder = tmp_path / "not" / "yet"
     store = Store(database_url(None, folder))
