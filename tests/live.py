@@ -7,6 +7,7 @@ import signal
 import socket
 import subprocess
 import sys
+import tempfile
 import time
 import urllib.request
 from collections.abc import Iterator, Mapping
@@ -59,37 +60,49 @@ def free_port() -> int:
 def serve(
     env: Mapping[str, str] | None = None, args: tuple[str, ...] = (), log: Path | None = None
 ) -> Iterator[Server]:
-    """Start ``uvicorn app.main:app`` as ``make run`` does, wait for /healthz, stop it after."""
+    """Start ``uvicorn app.main:app`` as ``make run`` does, wait for /healthz, stop it after.
+
+    A server that exits or does not answer /healthz within a minute fails the test with the
+    end of what it printed (to ``log``, or to a temporary file).
+    """
     port = free_port()
-    sink = log.open("wb") if log else subprocess.DEVNULL
-    process = subprocess.Popen(
-        [
-            str(Path(sys.executable).with_name("uvicorn")),
-            "app.main:app",
-            "--port",
-            str(port),
-            "--no-access-log",
-            *args,
-        ],
-        cwd=ROOT,
-        env={**os.environ, **(env or {})},
-        stdout=sink,
-        stderr=sink,
-        start_new_session=True,
-    )
-    base = f"http://127.0.0.1:{port}"
+    with tempfile.TemporaryDirectory() as folder:
+        output = log or Path(folder) / "server.log"
+        with output.open("wb") as sink:
+            process = subprocess.Popen(
+                [
+                    str(Path(sys.executable).with_name("uvicorn")),
+                    "app.main:app",
+                    "--port",
+                    str(port),
+                    "--no-access-log",
+                    *args,
+                ],
+                cwd=ROOT,
+                env={**os.environ, **(env or {})},
+                stdout=sink,
+                stderr=sink,
+                start_new_session=True,
+            )
+            try:
+                _wait_ready(f"http://127.0.0.1:{port}", process, output)
+                yield Server(f"http://127.0.0.1:{port}", port, process)
+            finally:
+                if process.poll() is None:
+                    os.killpg(process.pid, signal.SIGTERM)
+                    process.wait(timeout=30)
+
+
+def _wait_ready(base: str, process: subprocess.Popen[bytes], output: Path) -> None:
+    """Return once ``base`` answers /healthz; raise with the server's output if it never does."""
     deadline = time.monotonic() + 60
-    while time.monotonic() < deadline:
+    while time.monotonic() < deadline and process.poll() is None:
         try:
             with urllib.request.urlopen(f"{base}/healthz", timeout=2):
-                break
+                return
         except OSError:
             time.sleep(0.1)
-    try:
-        yield Server(base, port, process)
-    finally:
-        if process.poll() is None:
-            os.killpg(process.pid, signal.SIGTERM)
-            process.wait(timeout=30)
-        if log:
-            sink.close()  # type: ignore[union-attr]
+    code = process.poll()
+    state = "did not answer /healthz in 60 s" if code is None else f"exited with {code}"
+    tail = output.read_bytes()[-4000:].decode(errors="replace")
+    raise RuntimeError(f"the server {state}; it printed:\n{tail}")
