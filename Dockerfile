@@ -22,7 +22,9 @@ COPY estimator estimator
 COPY app app
 COPY templates templates
 COPY static static
+# The gettext catalogues are compiled here, as `make run` does: the .mo files are build outputs.
 RUN pip install --no-cache-dir --no-deps -e . \
+    && pybabel compile -d app/locale -D messages \
     && useradd --system --uid 10001 --no-create-home --shell /usr/sbin/nologin sts \
     && mkdir -p data \
     && chown 10001:10001 data

@@ -15,6 +15,12 @@ BIN    := $(VENV)/bin
 HOST   ?= 127.0.0.1
 PORT   ?= 8000
 
+LOCALE_DIR := app/locale
+POT        := $(LOCALE_DIR)/messages.pot
+CATALOGUES := $(wildcard $(LOCALE_DIR)/*/LC_MESSAGES/messages.po)
+# --statistics: how much of each catalogue is translated, on every install.
+COMPILE    = $(BIN)/pybabel compile -d $(LOCALE_DIR) -D messages --statistics
+
 RUN_STAMP  := $(VENV)/.run-installed
 TEST_STAMP := $(VENV)/.test-installed
 # Browser tests drive Debian's Chromium (never a browser downloaded by Playwright).
@@ -25,7 +31,8 @@ WRK        := /usr/bin/wrk
 PG_CTL     := $(firstword $(wildcard /usr/lib/postgresql/*/bin/pg_ctl))
 SUDO       := $(if $(filter 0,$(shell id -u)),,sudo)
 
-.PHONY: run test lint typecheck unit bench profile audit lock clean screenshots validation postgresql
+.PHONY: run test lint typecheck unit bench profile audit lock clean screenshots validation postgresql \
+	messages catalogues
 
 run: $(RUN_STAMP)
 	$(BIN)/uvicorn app.main:app --host $(HOST) --port $(PORT) --no-access-log
@@ -90,15 +97,32 @@ screenshots: $(TEST_STAMP) $(CHROMIUM)
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
 
-$(RUN_STAMP): requirements/run.lock pyproject.toml | $(BIN)/python
+# The installs compile the catalogues too: a page in Malay needs the .mo files, build outputs.
+$(RUN_STAMP): requirements/run.lock pyproject.toml $(CATALOGUES) | $(BIN)/python
 	$(BIN)/pip install --disable-pip-version-check -q -r requirements/run.lock
 	$(BIN)/pip install --disable-pip-version-check -q --no-deps -e .
+	$(COMPILE)
 	touch $@
 
-$(TEST_STAMP): requirements/test.lock pyproject.toml | $(BIN)/python
+$(TEST_STAMP): requirements/test.lock pyproject.toml $(CATALOGUES) | $(BIN)/python
 	$(BIN)/pip install --disable-pip-version-check -q -r requirements/test.lock
 	$(BIN)/pip install --disable-pip-version-check -q --no-deps -e .
+	$(COMPILE)
 	touch $@ $(RUN_STAMP)
+
+# The pages' languages (app/i18n.py). `make messages` gathers every marked sentence of app/
+# and templates/ (babel.cfg) and merges them into each catalogue, new ones untranslated;
+# translate those in app/locale/<language>/LC_MESSAGES/messages.po, then `make catalogues`
+# (or any install) compiles them. Sorted and without line numbers, so a catalogue's diff
+# shows sentences, not moved lines.
+messages: $(TEST_STAMP)
+	$(BIN)/pybabel -q extract -F babel.cfg --sort-output --add-location=file --no-wrap \
+		--project "STS Torque" --copyright-holder "STS Torque" -o $(POT) .
+	$(BIN)/pybabel -q update -i $(POT) -d $(LOCALE_DIR) -D messages --no-wrap --ignore-obsolete
+	$(COMPILE)
+
+catalogues: $(RUN_STAMP)
+	$(COMPILE)
 
 # Regenerate the locks after changing pyproject.toml (needs pip-tools in .venv). Compiled on
 # Python 3.11, the lowest supported, so they hold what 3.11 alone needs; 3.12 and 3.13 install

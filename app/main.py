@@ -25,6 +25,7 @@ from app.api.coalescer import Coalescer
 from app.api.problems import handle_problems
 from app.api.responses import EXTRA_COMPONENTS
 from app.heavy import HeavyWork
+from app.language import LanguageChoice
 from app.middleware import ACCESS_LOG, Guard
 from app.settings import Settings, get_settings
 from app.store import Store, database_url
@@ -162,6 +163,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         body_timeout_s=settings.body_timeout_s,
         upload_pages=UPLOAD_PAGES,
     )
+    # Outermost: the Guard's refusals are worded in the request's language too (app.language).
+    app.add_middleware(LanguageChoice)
     return app
 
 

@@ -13,6 +13,7 @@ from fastapi.templating import Jinja2Templates
 from jinja2 import pass_context
 from jinja2.filters import do_format, do_round
 
+from app import i18n
 from estimator import __version__
 from estimator.body.anthropometry import ANTHROPOMETRIC_TABLES
 from estimator.device import PART_REFERENCE
@@ -22,6 +23,11 @@ from estimator.motion.trajectory import TRAJECTORY_KINDS
 ROOT: Final = Path(__file__).resolve().parents[2]
 STATIC_DIR: Final = ROOT / "static"
 TEMPLATES: Final = Jinja2Templates(directory=ROOT / "templates")
+TEMPLATES.env.add_extension("jinja2.ext.i18n")
+# Newstyle gettext: ``_("... %(name)s", name=x)`` escapes ``x`` and keeps autoescape (app.i18n).
+TEMPLATES.env.install_gettext_callables(  # type: ignore[attr-defined]
+    i18n.gettext, i18n.ngettext, newstyle=True, pgettext=i18n.pgettext, npgettext=i18n.npgettext
+)
 # Templates ship with the code: no file check on every page (a deployment restarts to update).
 TEMPLATES.env.auto_reload = False
 
