@@ -14,6 +14,7 @@ from jinja2 import pass_context
 from jinja2.filters import do_format, do_round
 
 from app import i18n
+from app.language import PARAMETER
 from estimator import __version__
 from estimator.body.anthropometry import ANTHROPOMETRIC_TABLES
 from estimator.device import PART_REFERENCE
@@ -81,11 +82,30 @@ def answer_url(context: Any, name: str, value: str) -> str:
     return f"{request.scope.get('root_path', '')}{request.url.path}?{urlencode([*items, (name, value)])}"
 
 
+@pass_context
+def lang_url(context: Any, path: str) -> str:
+    """Return ``path`` behind any ``root_path``, with this page's ``?lang`` when its query has one.
+
+    The cookie keeps the language from page to page; a link that names it too keeps it where
+    cookies are refused. Without ``?lang`` the link is the path alone, as it always was.
+    """
+    request = context["request"]
+    chosen = request.query_params.get(PARAMETER)
+    root = request.scope.get("root_path", "")
+    if i18n.language_of(chosen or "") is None:
+        return f"{root}{path}"
+    return f"{root}{path}{'&' if '?' in path else '?'}{urlencode([(PARAMETER, i18n.current())])}"
+
+
 # JOINTS: the joints in order, for the templates to loop over rather than name.
 # The registries, so that pages name tables and trajectories as the domain does.
 TEMPLATES.env.globals.update(
     static_url=static_url,
     answer_url=answer_url,
+    lang_url=lang_url,
+    language=i18n.current,
+    languages=i18n.LANGUAGES,
+    language_names=i18n.NAMES,
     JOINTS=JOINTS,
     anthropometric_tables=ANTHROPOMETRIC_TABLES,
     trajectory_kinds=TRAJECTORY_KINDS,
