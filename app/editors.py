@@ -31,6 +31,7 @@ from dataclasses import dataclass, field
 from typing import Final
 
 from app.contract.problems import FieldProblem, ProblemError, http_problem
+from app.i18n import N_
 
 #: Longest label (it is stored with each version it made). [characters]
 MAX_LABEL: Final = 100
@@ -105,19 +106,19 @@ def api_keys(api: tuple[str, ...], editors: tuple[EditorKey, ...]) -> tuple[str,
 
 
 def _refused(status: int, detail: str) -> ProblemError:
-    problem = http_problem(status, detail)
-    problem.errors = [FieldProblem(field=HEADER, message=detail)]
+    problem = http_problem(status, detail)  # translated there
+    problem.errors = [FieldProblem(field=HEADER, message=problem.detail)]
     # A 401 says how to authenticate (RFC 9110, section 11.6.1).
     return ProblemError(problem, {"WWW-Authenticate": "Bearer"} if status == 401 else None)
 
 
-NO_KEYS: Final = (
+NO_KEYS: Final = N_(
     "This server takes changes to device profiles only from its own machine, since no editor keys "
     "are set: make the change there, or have STS_EDITOR_KEYS set and send Authorization: Bearer "
     "<editor key>."
 )
-MISSING: Final = "Changing device profiles needs an editor key: send Authorization: Bearer <editor key>."
-WRONG: Final = "This key may not change device profiles: send an editor key (one of STS_EDITOR_KEYS)."
+MISSING: Final = N_("Changing device profiles needs an editor key: send Authorization: Bearer <editor key>.")
+WRONG: Final = N_("This key may not change device profiles: send an editor key (one of STS_EDITOR_KEYS).")
 
 
 def label_for(key: str | None, client_host: str | None, keys: tuple[EditorKey, ...]) -> str | None:

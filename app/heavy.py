@@ -30,16 +30,18 @@ import anyio
 import anyio.to_thread
 from fastapi import Depends, HTTPException, Request
 
+from app.i18n import N_, _
+
 #: Batches of more requests than this take a turn; smaller ones are answered as they come.
 LARGE_BATCH: Final = 100
 
 #: What a refused request is told to wait before it asks again. [s]
 RETRY_AFTER_S: Final = 10
 
-BUSY: Final = (
+BUSY: Final = N_(
     "The server is busy with other long calculations (simulations, recorded rises, large "
     "batches or populations). Nothing was computed for this request: send it again in "
-    f"{RETRY_AFTER_S} seconds."
+    "{seconds} seconds."
 )
 
 
@@ -73,7 +75,11 @@ class HeavyWork:
             503 with ``Retry-After`` when every turn is taken and the queue is full.
         """
         if self._turns.value == 0 and self._waiting >= self._queue:
-            raise HTTPException(status_code=503, detail=BUSY, headers={"Retry-After": str(RETRY_AFTER_S)})
+            raise HTTPException(
+                status_code=503,
+                detail=_(BUSY).format(seconds=RETRY_AFTER_S),
+                headers={"Retry-After": str(RETRY_AFTER_S)},
+            )
         self._waiting += 1
         try:
             await self._turns.acquire()

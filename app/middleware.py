@@ -29,6 +29,7 @@ from typing import Any, Final
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from app.contract.problems import MEDIA_TYPE, Problem, http_problem, problem_of
+from app.i18n import N_, _
 
 ACCESS_LOG: Final = logging.getLogger("sts_torque.access")
 #: What a POST body must be unless a path says otherwise.
@@ -49,18 +50,25 @@ class BodyTooSlowError(Exception):
 
 def too_slow(seconds: float) -> Problem:
     """Return the 408 problem for bodies slower than ``seconds``."""
-    detail = f"Send the whole request body within {seconds:g} s of the request line."
+    detail = _("Send the whole request body within {seconds} s of the request line.").format(
+        seconds=f"{seconds:g}"
+    )
     return problem_of("too-slow", 408, detail, title="The request body came too slowly")
 
 
 def too_large(limit: int) -> Problem:
     """Return the 413 problem for bodies over ``limit`` bytes."""
-    detail = f"Request bodies are limited to {limit} bytes; send fewer patients per batch."
+    detail = _("Request bodies are limited to {limit} bytes; send fewer patients per batch.").format(
+        limit=limit
+    )
     return problem_of("too-large", 413, detail)
 
 
 def _unsupported(media: str, allowed: tuple[str, ...]) -> Problem:
-    detail = f"Send the body as {' or '.join(allowed)} (Content-Type was {media or 'missing'})."
+    given = media or _("missing")
+    detail = _("Send the body as {allowed} (Content-Type was {given}).").format(
+        allowed=_(" or ").join(allowed), given=given
+    )
     return problem_of("unsupported-media-type", 415, detail)
 
 
@@ -78,7 +86,7 @@ def _has_body(scope: Scope) -> bool:
 
 #: Every API route needs a key when keys are set.
 API_PREFIX: Final = "/api/"
-UNAUTHORISED: Final = "Send Authorization: Bearer <API key> with every /api request."
+UNAUTHORISED: Final = N_("Send Authorization: Bearer <API key> with every /api request.")
 
 
 def key_accepted(authorization: str, keys: tuple[str, ...]) -> bool:

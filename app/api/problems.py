@@ -32,13 +32,14 @@ from app.contract.problems import (
     invalid,
 )
 from app.contract.words import not_json
+from app.i18n import N_, _
 from app.middleware import BodyTooLargeError, BodyTooSlowError, too_large, too_slow
 from app.settings import Settings
 from estimator.errors import InputError
 from estimator.mechanics.engine import EngineUnavailableError
 
 ERROR_LOG: Final = logging.getLogger("sts_torque.error")
-EMPTY_BODY: Final = "The body is empty: send a JSON object"
+EMPTY_BODY: Final = N_("The body is empty: send a JSON object")
 
 
 def problem_response(problem: Problem, headers: Mapping[str, str] | None = None) -> JSONResponse:
@@ -55,10 +56,10 @@ def _body_problem(words: str) -> Problem:
 def _unreadable(cause: BaseException | None) -> Problem:
     """Return the problem for a JSON body the framework could not read (its 400)."""
     if isinstance(cause, UnicodeDecodeError):
-        return _body_problem("The body is not UTF-8 text")
+        return _body_problem(_("{what} is not UTF-8 text").format(what=_("The body")))
     if isinstance(cause, RecursionError):
-        return _body_problem("The body nests too deep to be read")
-    return _body_problem("The body could not be read as JSON")
+        return _body_problem(_("{what} nests too deep to be read").format(what=_("The body")))
+    return _body_problem(_("The body could not be read as JSON"))
 
 
 def _request_schema(request: Request, where: str) -> dict[str, Any]:
@@ -105,7 +106,7 @@ def _validation_problem(request: Request, exc: RequestValidationError) -> Proble
         if err["type"] == "json_invalid" and isinstance(exc.body, str):  # where the parser stopped
             return _body_problem(not_json(json.JSONDecodeError(err["ctx"]["error"], exc.body, err["loc"][1])))
         if err["type"] == "missing" and err["loc"] == ("body",):
-            return _body_problem(EMPTY_BODY)
+            return _body_problem(_(EMPTY_BODY))
     return invalid(
         [p for err in errors for p in field_problems([err], _request_schema(request, err["loc"][0]), skip=1)]
     )
@@ -155,4 +156,6 @@ def handle_problems(app: FastAPI, settings: Settings) -> None:
         frame = traceback.extract_tb(exc.__traceback__)[-1] if exc.__traceback__ else None
         where = f"{frame.filename}:{frame.lineno}" if frame else "?"
         ERROR_LOG.error("internal error %s at %s", type(exc).__name__, where)
-        return problem_response(http_problem(500, "The server failed on this request; nothing was stored."))
+        return problem_response(
+            http_problem(500, N_("The server failed on this request; nothing was stored."))
+        )

@@ -11,6 +11,7 @@ from pydantic import BaseModel
 from app.contract.problems import MEDIA_TYPE, Problem
 from app.contract.sizing import MotorCsvRequest
 from app.heavy import HeavyTurn
+from app.i18n import N_
 from app.service.files import attachment
 
 #: Models the document defines though no route takes them as its JSON body: the problem
@@ -85,7 +86,7 @@ def answer_type(request: Request) -> str:
     """Return the media type to answer ``request`` in; 406 when its Accept allows neither."""
     kind = preferred(request.headers.get("accept", ""))
     if kind is None:
-        raise HTTPException(status_code=406, detail="This route answers application/json or text/csv.")
+        raise HTTPException(status_code=406, detail=N_("This route answers application/json or text/csv."))
     return kind
 
 

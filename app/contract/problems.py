@@ -13,6 +13,7 @@ from typing import Any, Final, TypeVar
 from pydantic import BaseModel, Field, ValidationError
 
 from app.contract.words import KEY, message, model_schema, not_json
+from app.i18n import N_, _
 from estimator.errors import InputError
 from estimator.mechanics.engine import EngineUnavailableError
 
@@ -101,22 +102,22 @@ def parsed_json(text: str | bytes, field: str = "(body)") -> Any:
     ProblemError
         422 on ``field`` saying where the text stops being JSON (line and column).
     """
-    what = "The body" if field == "(body)" else field
+    what = _("The body") if field == "(body)" else field
     try:
         return json.loads(text)
     except json.JSONDecodeError as exc:
         words = not_json(exc, what)
     except UnicodeDecodeError:
-        words = f"{what} is not UTF-8 text"
+        words = _("{what} is not UTF-8 text").format(what=what)
     except RecursionError:
-        words = f"{what} nests too deep to be read"
+        words = _("{what} nests too deep to be read").format(what=what)
     raise ProblemError(invalid([FieldProblem(field=field, message=words)]))
 
 
 def invalid(errors: list[FieldProblem], status: int = 422) -> Problem:
     """Return the problem for a request refused field by field."""
     fields = ", ".join(e.field for e in errors)
-    detail = f"Fix these fields and send it again: {fields}."
+    detail = _("Fix these fields and send it again: {fields}.").format(fields=fields)
     return problem_of("invalid-request", status, detail, title="The request is not valid", errors=errors)
 
 
@@ -130,7 +131,7 @@ def from_engine_unavailable(exc: EngineUnavailableError) -> Problem:
     return problem_of(
         "engine-unavailable",
         501,
-        f"{exc} Send the request with cross_check false, or install 'pin'.",
+        _("{reason} Send the request with cross_check false, or install 'pin'.").format(reason=exc),
         title="The cross-check engine is not installed",
         errors=[FieldProblem(field="cross_check", message=str(exc))],
     )
@@ -180,13 +181,22 @@ def problem_of(
 def file_too_large(part: str, limit_bytes: int) -> Problem:
     """Return the 413 problem for an uploaded file (form part ``part``) over ``limit_bytes``."""
     size = f"{limit_bytes / 1e6:g} MB"
-    detail = f"The {part} part is larger than {size}: send a shorter file."
-    return problem_of("too-large", 413, detail, errors=[FieldProblem(field=part, message=f"at most {size}")])
+    detail = _("The {part} part is larger than {size}: send a shorter file.").format(part=part, size=size)
+    at_most = _("at most {value}").format(value=size)
+    return problem_of("too-large", 413, detail, errors=[FieldProblem(field=part, message=at_most)])
+
+
+#: Starlette's own details of its errors, so that a catalogue holds them (http_problem translates).
+STARLETTE_DETAILS: Final = (N_("Not Found"), N_("Method Not Allowed"), N_("Not Acceptable"))
 
 
 def http_problem(status: int, detail: str) -> Problem:
-    """Return the problem for a plain HTTP error (401, 404, 405, 406, ...)."""
-    return problem_of(f"http-{status}", status, detail or _title(status))
+    """Return the problem for a plain HTTP error (401, 404, 405, 406, ...), its detail translated.
+
+    ``detail`` is an English sentence of a catalogue (Starlette's "Not Found") or one already
+    in the request's language, which no catalogue holds and so stays as it is.
+    """
+    return problem_of(f"http-{status}", status, _(detail) if detail else _title(status))
 
 
 class ProblemError(Exception):

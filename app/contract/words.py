@@ -17,11 +17,13 @@ from typing import Any, Final
 
 from pydantic import BaseModel
 
+from app.i18n import N_, _
+
 #: Units of a field, by the end of its name; longer endings first.
 UNITS: Final = (
     ("_kg_m2", "kg·m²"),
-    ("_per_hour", "per hour"),
-    ("_deg", "degrees"),
+    ("_per_hour", N_("per hour")),
+    ("_deg", N_("degrees")),
     ("_rpm", "rpm"),
     ("_hz", "Hz"),
     ("_nm", "N·m"),
@@ -33,7 +35,7 @@ UNITS: Final = (
 #: Fields that are a share of a whole, 0 to 1, and easily mistaken for per cent.
 FRACTION_ENDINGS: Final = ("_fraction", "_share", "_efficiency")
 #: How a fraction is written, said after every refused fraction.
-FRACTION_EXAMPLE: Final = "90 % is 0.9"
+FRACTION_EXAMPLE: Final = N_("90 % is 0.9")
 KEY: Final = "[key]"
 
 
@@ -94,8 +96,12 @@ def _keyword(schema: Mapping[str, Any], node: Mapping[str, Any], name: str) -> A
 
 
 def unit_of(name: str) -> str:
-    """Return the unit a field's name carries (``body_mass_kg``: "kg"), "" for none."""
-    return next((unit for ending, unit in UNITS if name.endswith(ending)), "")
+    """Return the unit a field's name carries (``body_mass_kg``: "kg"), "" for none.
+
+    SI symbols stay as they are in every language; the words among them are translated.
+    """
+    unit = next((unit for ending, unit in UNITS if name.endswith(ending)), "")
+    return _(unit) if unit else ""
 
 
 def allowed_range(
@@ -115,23 +121,26 @@ def allowed_range(
     below = shown(_keyword(schema, node, "exclusiveMaximum"))
     unit = unit_of(name) if unit is None else unit
     suffix = f" {unit}" if unit else ""
-    lower = f"above {plain_number(above)}" if above is not None else None
-    lower = lower or (f"at least {plain_number(low)}" if low is not None else None)
-    upper = f"below {plain_number(below)}" if below is not None else None
-    upper = upper or (f"at most {plain_number(high)}" if high is not None else None)
+    lower = _("above {value}").format(value=plain_number(above)) if above is not None else None
+    lower = lower or (_("at least {value}").format(value=plain_number(low)) if low is not None else None)
+    upper = _("below {value}").format(value=plain_number(below)) if below is not None else None
+    upper = upper or (_("at most {value}").format(value=plain_number(high)) if high is not None else None)
     if low is not None and high is not None:
-        return f"from {plain_number(low)} to {plain_number(high)}{suffix}"
+        return _("from {low} to {high}").format(low=plain_number(low), high=plain_number(high)) + suffix
     if lower and upper:
-        return f"{lower} and {upper}{suffix}"
+        return _("{lower} and {upper}").format(lower=lower, upper=upper) + suffix
     bound = lower or upper
     return f"{bound}{suffix}" if bound else ""
 
 
 def _bounds_from_error(ctx: Mapping[str, Any], name: str) -> str:
     """Return the one bound pydantic reports, in words, when the schema is not at hand."""
-    words = {"gt": "above", "ge": "at least", "lt": "below", "le": "at most"}
+    words = {"gt": N_("above {value}"), "ge": N_("at least {value}"), "lt": N_("below {value}")}
+    words["le"] = N_("at most {value}")
     unit = f" {unit_of(name)}" if unit_of(name) else ""
-    return next((f"{words[k]} {plain_number(float(v))}{unit}" for k, v in ctx.items() if k in words), "")
+    return next(
+        (_(words[k]).format(value=plain_number(float(v))) + unit for k, v in ctx.items() if k in words), ""
+    )
 
 
 def _leaf(loc: Sequence[int | str], fallback: str) -> str:
@@ -157,7 +166,9 @@ def page_message(
     loc: Sequence[int | str] = tuple(err.get("loc", ()))
     if kind in BOUNDS or kind in NUMBERS:
         span = allowed_range(schema, field_schema(schema, loc), _leaf(loc, ""), scale, unit)
-        return f"Enter {noun} {span}." if span else f"Enter {noun} as a number."
+        if span:
+            return _("Enter {noun} {span}.").format(noun=noun, span=span)
+        return _("Enter {noun} as a number.").format(noun=noun)
     text = message(err, schema)
     return text[:1].upper() + text[1:] + "."
 
@@ -175,18 +186,18 @@ def message(err: Mapping[str, Any], schema: Mapping[str, Any], fallback: str = "
 
 #: Words for the error types that need no more than the field's name and pydantic's context.
 TEMPLATES: Final[Mapping[str, str]] = {
-    "missing": "{name} is required",
-    "literal_error": "{name} must be one of {expected}",
-    "enum": "{name} must be one of {expected}",
-    "bool_type": "{name} must be true or false",
-    "bool_parsing": "{name} must be true or false",
-    "string_type": "{name} must be text",
-    "string_too_long": "{name} must be at most {max_length} characters long",
-    "too_long": "{name} must hold at most {max_length}",
-    "list_type": "{name} must be a list [...]",
-    "model_type": "{name} must be a JSON object {{...}}",
-    "model_attributes_type": "{name} must be a JSON object {{...}}",
-    "dict_type": "{name} must be a JSON object {{...}}",
+    "missing": N_("{name} is required"),
+    "literal_error": N_("{name} must be one of {expected}"),
+    "enum": N_("{name} must be one of {expected}"),
+    "bool_type": N_("{name} must be true or false"),
+    "bool_parsing": N_("{name} must be true or false"),
+    "string_type": N_("{name} must be text"),
+    "string_too_long": N_("{name} must be at most {max_length} characters long"),
+    "too_long": N_("{name} must hold at most {max_length}"),
+    "list_type": N_("{name} must be a list [...]"),
+    "model_type": N_("{name} must be a JSON object {{...}}"),
+    "model_attributes_type": N_("{name} must be a JSON object {{...}}"),
+    "dict_type": N_("{name} must be a JSON object {{...}}"),
 }
 BOUNDS: Final = ("greater_than", "greater_than_equal", "less_than", "less_than_equal")
 NUMBERS: Final = ("float_type", "float_parsing", "finite_number", "int_type", "int_parsing", "int_from_float")
@@ -199,39 +210,61 @@ def _words(err: Mapping[str, Any], schema: Mapping[str, Any], fallback: str) -> 
     name = _leaf(loc, fallback)
     node = field_schema(schema, loc)
     if KEY in loc:  # a dict's key refused for its name: coverage.knee2.[key]
-        return f"{_leaf(loc[:-2], fallback)} takes the keys {ctx.get('expected')}, not {str(loc[-2])!r}"
+        return _("{name} takes the keys {expected}, not {key}").format(
+            name=_leaf(loc[:-2], fallback), expected=ctx.get("expected"), key=repr(str(loc[-2]))
+        )
     if kind in BOUNDS or kind in NUMBERS:
         span = allowed_range(schema, node, name) or _bounds_from_error(ctx, name)
         if kind in BOUNDS and _is_fraction(name, schema, node):
-            return f"{name} is a fraction {span} ({FRACTION_EXAMPLE})"
+            return _("{name} is a fraction {span} ({example})").format(
+                name=name, span=span, example=_(FRACTION_EXAMPLE)
+            )
         if kind in BOUNDS:
-            return f"{name} must be {span}{_centimetres(name, err.get('input'), schema, node)}"
-        what = "a whole number" if kind.startswith("int") else "a number"
-        fraction = f", a fraction ({FRACTION_EXAMPLE})" if _is_fraction(name, schema, node) else ""
-        refused = " (NaN and infinities are refused)" if kind == "finite_number" else ""
-        return f"{name} must be {what}{' ' + span if span else ''}{fraction}{refused}"
+            hint = _centimetres(name, err.get("input"), schema, node)
+            return _("{name} must be {span}").format(name=name, span=span) + hint
+        whole = kind.startswith("int")
+        if span:
+            what = _("a whole number {span}") if whole else _("a number {span}")
+        else:
+            what = _("a whole number") if whole else _("a number")
+        fraction = ""
+        if _is_fraction(name, schema, node):
+            fraction = _(", a fraction ({example})").format(example=_(FRACTION_EXAMPLE))
+        refused = _(" (NaN and infinities are refused)") if kind == "finite_number" else ""
+        return _("{name} must be {what}").format(name=name, what=what.format(span=span)) + fraction + refused
     if kind == "extra_forbidden":
         parent = field_schema(schema, loc[:-1])
         known = [p for alt in _alternatives(schema, parent) for p in alt.get("properties", {})]
-        listed = f": {', '.join(known)}" if known else ""
-        where = _leaf(loc[:-1], "this request")
-        return f"{name} is not a field of {where}; check the spelling against its fields{listed}"
+        where = _leaf(loc[:-1], _("this request"))
+        if known:
+            return _(
+                "{name} is not a field of {where}; check the spelling against its fields: {known}"
+            ).format(name=name, where=where, known=", ".join(known))
+        return _("{name} is not a field of {where}; check the spelling against its fields").format(
+            name=name, where=where
+        )
     if kind in ("too_short", "string_too_short"):
         n = int(ctx.get("min_length", 1))
+        if n == 1 and kind == "too_short":
+            return _("{name} must not be empty: give at least one").format(name=name)
         if n == 1:
-            return f"{name} must not be empty" + (": give at least one" if kind == "too_short" else "")
-        return f"{name} needs at least {n}" + (" characters" if kind == "string_too_short" else "")
+            return _("{name} must not be empty").format(name=name)
+        if kind == "string_too_short":
+            return _("{name} needs at least {n} characters").format(name=name, n=n)
+        return _("{name} needs at least {n}").format(name=name, n=n)
     if kind in TEMPLATES:
-        return TEMPLATES[kind].format(name=name, **ctx)
+        return _(TEMPLATES[kind]).format(name=name, **ctx)
     if kind in ("value_error", "assertion_error") and "error" in ctx:
         own = str(ctx["error"])  # our validators' words; a range's validator names its ends only
         return f"{name}: {own}" if loc and isinstance(loc[-1], str) and name not in own else own
     described = _keyword(schema, node, "description")
-    return f"{name} is not valid here{f' ({described})' if described else ''}"
+    if described:
+        return _("{name} is not valid here ({described})").format(name=name, described=described)
+    return _("{name} is not valid here").format(name=name)
 
 
 #: Said after a height in metres that reads as centimetres (issue 29).
-HEIGHT_IN_CENTIMETRES: Final = "{typed} m is not a height; in metres {metres} — did you send centimetres?"
+HEIGHT_IN_CENTIMETRES: Final = N_("{typed} m is not a height; in metres {metres} — did you send centimetres?")
 
 
 def _centimetres(name: str, value: Any, schema: Mapping[str, Any], node: Mapping[str, Any]) -> str:
@@ -241,9 +274,12 @@ def _centimetres(name: str, value: Any, schema: Mapping[str, Any], node: Mapping
         return ""
     if not (value > high and low <= value / 100 <= high):
         return ""
-    return "; " + HEIGHT_IN_CENTIMETRES.format(typed=plain_number(value), metres=plain_number(value / 100))
+    return "; " + _(HEIGHT_IN_CENTIMETRES).format(typed=plain_number(value), metres=plain_number(value / 100))
 
 
-def not_json(exc: json.JSONDecodeError, what: str = "The body") -> str:
-    """Return what is wrong with text that is not JSON, with its line and column."""
-    return f"{what} is not valid JSON: line {exc.lineno}, column {exc.colno}: {exc.msg}"
+def not_json(exc: json.JSONDecodeError, what: str | None = None) -> str:
+    """Return what is wrong with text that is not JSON (``what``: "The body"), with its line and column."""
+    what = _("The body") if what is None else what
+    return _("{what} is not valid JSON: line {line}, column {column}: {reason}").format(
+        what=what, line=exc.lineno, column=exc.colno, reason=exc.msg
+    )

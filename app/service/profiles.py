@@ -24,6 +24,7 @@ from app.contract.profiles import (
     DeviceProfileVersions,
     too_small,
 )
+from app.i18n import gettext
 from app.store import (
     NameTakenError,
     NotFoundError,
@@ -53,9 +54,13 @@ def location(profile_id: str) -> str:
 
 def _not_found(profile_id: str, version: int | None = None) -> ProblemError:
     if version is None:
-        words = f"No device profile has the id {profile_id!r}: GET {DEVICES_PATH} lists them."
+        words = gettext("No device profile has the id {id}: GET {path} lists them.").format(
+            id=repr(profile_id), path=DEVICES_PATH
+        )
         return ProblemError(_named(http_problem(404, words), "id", words))
-    words = f"Device profile {profile_id} has no version {version}: GET {location(profile_id)}/versions."
+    words = gettext("Device profile {id} has no version {version}: GET {path}/versions.").format(
+        id=profile_id, version=version, path=location(profile_id)
+    )
     return ProblemError(_named(http_problem(404, words), "version", words))
 
 
@@ -79,26 +84,33 @@ def _refusals(name: str | None = None) -> Iterator[None]:
     except NotFoundError as exc:
         raise _not_found(exc.profile_id, exc.version) from None
     except NameTakenError as exc:
-        holder = f" (profile {exc.holder})" if exc.holder else ""
-        words = f"name: another live device profile{holder} is called {name!r}; choose another name"
+        if exc.holder:
+            words = gettext(
+                "name: another live device profile (profile {holder}) is called {name}; choose another name"
+            )
+        else:
+            words = gettext("name: another live device profile is called {name}; choose another name")
+        words = words.format(holder=exc.holder, name=repr(name))
         raise ProblemError(
             Problem(
                 type=NAME_TAKEN_TYPE,
                 title="Another live device profile has this name",
                 status=409,
-                detail=f"Choose another name: {name!r} is taken.",
+                detail=gettext("Choose another name: {name} is taken.").format(name=repr(name)),
                 errors=[FieldProblem(field="name", message=words)],
             )
         ) from None
     except RetiredError as exc:
-        words = f"Device profile {exc.profile_id} is retired: it is kept as it was and not changed."
+        words = gettext("Device profile {id} is retired: it is kept as it was and not changed.").format(
+            id=exc.profile_id
+        )
         raise ProblemError(_named(http_problem(409, words), "id", words)) from None
     except StaleVersionError as exc:
-        words = (
-            f"This device profile changed since you read it: it is at version {exc.current}, your "
-            f"If-Match names version {exc.expected}. GET it again, make your change on that version "
+        words = gettext(
+            "This device profile changed since you read it: it is at version {current}, your "
+            "If-Match names version {expected}. GET it again, make your change on that version "
             "and send it with its ETag."
-        )
+        ).format(current=exc.current, expected=exc.expected)
         raise ProblemError(
             _named(http_problem(412, words), IF_MATCH, words), {"ETag": etag(exc.profile_id, exc.current)}
         ) from None
@@ -117,18 +129,20 @@ def expected_version(if_match: str | None, profile_id: str, required: bool = Tru
     if not tags or tags == ["*"]:
         if not required:
             return None
-        words = (
+        words = gettext(
             "Changing a device profile needs If-Match with the ETag of the version you read: GET "
-            f"{location(profile_id)} and send its ETag back, so that a change someone made "
+            "{path} and send its ETag back, so that a change someone made "
             "meanwhile is never overwritten."
-        )
+        ).format(path=location(profile_id))
         raise ProblemError(_named(http_problem(428, words), IF_MATCH, words))
     for tag in tags:
         inner = tag[1:-1] if len(tag) >= 2 and tag[0] == tag[-1] == '"' else ""
         owner, _, number = inner.rpartition(".")
         if owner == profile_id and number.isdigit() and len(number) < 10:
             return int(number)
-    words = f"If-Match names no version of device profile {profile_id}: send the ETag its GET answered."
+    words = gettext(
+        "If-Match names no version of device profile {id}: send the ETag its GET answered."
+    ).format(id=profile_id)
     raise ProblemError(_named(http_problem(412, words), IF_MATCH, words))
 
 

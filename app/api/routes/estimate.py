@@ -14,6 +14,7 @@ from app.api.uploads import json_part, text_file
 from app.contract.estimate import BatchItem, BatchRequest, BatchResponse, EstimateRequest, EstimateResponse
 from app.contract.problems import Problem, ProblemError, from_input_error, validated
 from app.heavy import LARGE_BATCH, turn
+from app.i18n import gettext
 from app.service.estimate import (
     Processing,
     finish,
@@ -76,7 +77,7 @@ async def estimate_batch(
     if len(body.requests) > settings.max_batch:
         raise HTTPException(
             status_code=413,
-            detail=f"A batch holds at most {settings.max_batch} requests; split it.",
+            detail=gettext("A batch holds at most {n} requests; split it.").format(n=settings.max_batch),
         )
     async with turn(request) if len(body.requests) > LARGE_BATCH else nullcontext():
         batch = await run_in_threadpool(_batch, body)
