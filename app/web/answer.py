@@ -14,15 +14,18 @@ from typing import Final, Literal
 
 from app.contract.estimate import EstimateResponse
 from app.contract.sizing import MotorCheckResponse, PopulationResponse
+from app.i18n import N_, _
 from estimator.estimate.compute import Estimate
 from estimator.estimate.rating import Rating, motor_power_w, motor_speed_rpm, reduction
 from estimator.joints import JOINTS
 
 #: What "continuous" is the RMS of, in words, by where it came from.
 CONTINUOUS: Final = {
-    "rise": "RMS over the rise, seat-off to standing, as no duty cycle is given (the motor check gives it "
-    "over one)",
-    "cycle": "RMS over the duty cycle: rises, standing, sitting down and sitting",
+    "rise": N_(
+        "RMS over the rise, seat-off to standing, as no duty cycle is given (the motor check gives it "
+        "over one)"
+    ),
+    "cycle": N_("RMS over the duty cycle: rises, standing, sitting down and sitting"),
 }
 
 
@@ -59,8 +62,8 @@ class Answer:
 
     @property
     def continuous_words(self) -> str:
-        """What the continuous torque is the RMS of, in words."""
-        return CONTINUOUS[self.continuous]
+        """What the continuous torque is the RMS of, in words (the request's language)."""
+        return _(CONTINUOUS[self.continuous])
 
 
 def _line(

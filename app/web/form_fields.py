@@ -12,6 +12,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Final
 
+from app.i18n import N_, _
 from estimator.body.anthropometry import TABLES
 from estimator.device import KINDS, PART_REFERENCE, PART_SEGMENTS
 from estimator.motion.trajectory import TRAJECTORIES, TRAJECTORY_KINDS
@@ -22,11 +23,11 @@ from estimator.motion.trajectory import TRAJECTORIES, TRAJECTORY_KINDS
 PACES: Final = {"brisk": 1.5, "typical": 2.0, "slow": 3.0, "very_slow": 4.5}
 PHASE1_SHARE: Final = 0.35
 PACE_LABELS: Final = {
-    "brisk": "Brisk: sit-to-stand 1.5 s",
-    "typical": "Typical: sit-to-stand 2 s",
-    "slow": "Slow: sit-to-stand 3 s",
-    "very_slow": "Very slow: sit-to-stand 4.5 s",
-    "custom": "Explicit phase durations",
+    "brisk": N_("Brisk: sit-to-stand 1.5 s"),
+    "typical": N_("Typical: sit-to-stand 2 s"),
+    "slow": N_("Slow: sit-to-stand 3 s"),
+    "very_slow": N_("Very slow: sit-to-stand 4.5 s"),
+    "custom": N_("Explicit phase durations"),
 }
 
 #: Choice fields and their allowed values (the first is the default).
@@ -50,13 +51,13 @@ CHOICES: Final[dict[str, tuple[str, ...]]] = {
 REPLACES: Final[Mapping[str, tuple[str, ...]]] = {"foot": ("foot",), "shank_foot": ("shank", "foot")}
 #: The form's words for each device choice and replacement.
 DEVICE_LABELS: Final = {
-    "none": "Nothing: the patient alone",
-    "exoskeleton": "An exoskeleton",
-    "prosthesis": "A leg prosthesis",
+    "none": N_("Nothing: the patient alone"),
+    "exoskeleton": N_("An exoskeleton"),
+    "prosthesis": N_("A leg prosthesis"),
 }
 REPLACES_LABELS: Final = {
-    "foot": "Ankle and foot (below the knee: transtibial or ankle disarticulation)",
-    "shank_foot": "Knee, shank and foot (knee disarticulation or transfemoral)",
+    "foot": N_("Ankle and foot (below the knee: transtibial or ankle disarticulation)"),
+    "shank_foot": N_("Knee, shank and foot (knee disarticulation or transfemoral)"),
 }
 #: Text fields, kept as typed.
 TEXTS: Final = ("device_name",)
@@ -101,8 +102,8 @@ SEGMENT_FIELDS: Final = (
         )
     ),
     # The base of support: a shoe or a prosthetic foot is entered here.
-    NumberField("foot_heel", "segments.foot.heel_m", "Heel from the ankle (behind it: negative)", "m"),
-    NumberField("foot_toe", "segments.foot.toe_m", "Toe tip from the ankle", "m"),
+    NumberField("foot_heel", "segments.foot.heel_m", N_("Heel from the ankle (behind it: negative)"), "m"),
+    NumberField("foot_toe", "segments.foot.toe_m", N_("Toe tip from the ankle"), "m"),
 )
 POSTURE_FIELDS: Final = (
     *(
@@ -114,10 +115,15 @@ POSTURE_FIELDS: Final = (
             ("hip", "hip_flexion_deg", "hip flexion"),
         )
     ),
-    NumberField("seat_off_hip", "motion.seat_off_hip_flexion_deg", "Seat-off hip flexion", "°"),
+    NumberField("seat_off_hip", "motion.seat_off_hip_flexion_deg", N_("Seat-off hip flexion"), "°"),
 )
 #: Words for the segment a device part rides on.
-PART_LABELS: Final[Mapping[str, str]] = {"shank": "Shank", "thigh": "Thigh", "hat": "Trunk", "foot": "Foot"}
+PART_LABELS: Final[Mapping[str, str]] = {
+    "shank": N_("Shank"),
+    "thigh": N_("Thigh"),
+    "hat": N_("Trunk"),
+    "foot": N_("Foot"),
+}
 #: One part per segment the form offers (the API takes any number): its mass (per leg on a
 #: leg), centre and own inertia; an empty centre is the middle of the link, an empty inertia a
 #: point mass. The order is the registry's, and the request's parts list keeps it.
@@ -137,21 +143,21 @@ DEVICE_PART_FIELDS: Final = tuple(
     )
 )
 DEVICE_FIELDS: Final = (
-    NumberField("residual", "device.residual_length_fraction", "Residual limb's remaining length", "%"),
+    NumberField("residual", "device.residual_length_fraction", N_("Residual limb's remaining length"), "%"),
     *DEVICE_PART_FIELDS,
 )
 NUMBERS: Final = (
-    NumberField("mass", "patient.body_mass_kg", "Body mass", "kg"),
-    NumberField("height", "patient.height_m", "Height", "m"),
-    NumberField("height_ft", "patient.height_m", "Height, feet", "ft"),
-    NumberField("height_in", "patient.height_m", "Height, inches", "in"),
-    NumberField("t1", "motion.phase1_duration_s", "Phase 1 (trunk lean) duration", "s"),
-    NumberField("t2", "motion.phase2_duration_s", "Phase 2 (rise) duration", "s"),
-    NumberField("seat", "motion.seat_height_m", "Chair seat height", "m"),
-    NumberField("assist", "rating.assist_fraction", "Assist level", "%"),
-    NumberField("sf", "rating.safety_factor", "Safety factor", "×"),
-    NumberField("gear", "rating.gear_ratio", "Gear ratio", ":1"),
-    NumberField("eff", "rating.gear_efficiency", "Gear efficiency", "%"),
+    NumberField("mass", "patient.body_mass_kg", N_("Body mass"), "kg"),
+    NumberField("height", "patient.height_m", N_("Height"), "m"),
+    NumberField("height_ft", "patient.height_m", N_("Height, feet"), "ft"),
+    NumberField("height_in", "patient.height_m", N_("Height, inches"), "in"),
+    NumberField("t1", "motion.phase1_duration_s", N_("Phase 1 (trunk lean) duration"), "s"),
+    NumberField("t2", "motion.phase2_duration_s", N_("Phase 2 (rise) duration"), "s"),
+    NumberField("seat", "motion.seat_height_m", N_("Chair seat height"), "m"),
+    NumberField("assist", "rating.assist_fraction", N_("Assist level"), "%"),
+    NumberField("sf", "rating.safety_factor", N_("Safety factor"), "×"),
+    NumberField("gear", "rating.gear_ratio", N_("Gear ratio"), ":1"),
+    NumberField("eff", "rating.gear_efficiency", N_("Gear efficiency"), "%"),
     *SEGMENT_FIELDS,
     *POSTURE_FIELDS,
 )
@@ -174,11 +180,69 @@ NOUNS: Final = {
 
 
 def noun(name: str) -> str:
-    """Return how a message names field ``name``: "the body mass", "the thigh mass"."""
+    """Return how a message names field ``name``, in the request's language: "the body mass"."""
     if name in NOUNS:
-        return NOUNS[name]
-    label = BY_NAME[name].label
-    return "the " + label[0].lower() + label[1:]
+        return _(NOUNS[name])
+    label = _(BY_NAME[name].label)
+    return _("the {label}").format(label=label[0].lower() + label[1:])
+
+
+#: The labels and nouns the comprehensions above compose, each marked for the catalogue:
+#: the pages translate a field's label as a whole (``|t``), as Malay orders its words otherwise.
+COMPOSED: Final = (
+    N_("Shank mass"),
+    N_("Shank length"),
+    N_("Shank centre of mass from knee"),
+    N_("Shank inertia"),
+    N_("Thigh mass"),
+    N_("Thigh length"),
+    N_("Thigh centre of mass from hip"),
+    N_("Thigh inertia"),
+    N_("Trunk (HAT) mass"),
+    N_("Trunk (HAT) length"),
+    N_("Trunk (HAT) centre of mass from hip"),
+    N_("Trunk (HAT) inertia"),
+    N_("Seated ankle dorsiflexion"),
+    N_("Seated knee flexion"),
+    N_("Seated hip flexion"),
+    N_("Standing ankle dorsiflexion"),
+    N_("Standing knee flexion"),
+    N_("Standing hip flexion"),
+    N_("Shank part mass, per leg"),
+    N_("Shank part centre from the knee"),
+    N_("Shank part inertia"),
+    N_("Thigh part mass, per leg"),
+    N_("Thigh part centre from the hip"),
+    N_("Thigh part inertia"),
+    N_("Trunk part mass"),
+    N_("Trunk part centre from the hip"),
+    N_("Trunk part inertia"),
+    N_("Foot part mass, per leg"),
+    N_("Foot part centre ahead of the ankle"),
+    N_("Foot part inertia"),
+    N_("female"),
+    N_("male"),
+    N_("Ankle"),
+    N_("Knee"),
+    N_("Hip"),
+    N_("ankle"),
+    N_("knee"),
+    N_("hip"),
+    N_("the height in feet"),
+    N_("the height's inches"),
+    N_("the shank part's mass"),
+    N_("the shank part's centre"),
+    N_("the shank part's inertia"),
+    N_("the thigh part's mass"),
+    N_("the thigh part's centre"),
+    N_("the thigh part's inertia"),
+    N_("the trunk part's mass"),
+    N_("the trunk part's centre"),
+    N_("the trunk part's inertia"),
+    N_("the foot part's mass"),
+    N_("the foot part's centre"),
+    N_("the foot part's inertia"),
+)
 
 
 def field_for(path: str, values: Mapping[str, str]) -> str:

@@ -22,6 +22,7 @@ from pydantic import BaseModel, ValidationError
 from app.contract.device import DeviceIn
 from app.contract.estimate import HEIGHT_LIMITS_M, EstimateRequest
 from app.contract.words import model_schema, page_message
+from app.i18n import N_, _
 from app.web import slips
 from app.web.device_form import device_field, device_request
 from app.web.form_fields import (
@@ -91,8 +92,13 @@ class Form:
             return None
         value, wanted = _typed_number(self.values.get(name, ""))
         if wanted:
-            example = ", for example 72.5" if name == "mass" and wanted == "a number" else ""
-            self.refuse(name, f"Enter {noun(name)} as {wanted}{example}.")
+            example = _(", for example 72.5") if name == "mass" and wanted == N_("a number") else ""
+            self.refuse(
+                name,
+                _("Enter {noun} as {wanted}{example}.").format(
+                    noun=noun(name), wanted=_(wanted), example=example
+                ),
+            )
         return value
 
 
@@ -166,17 +172,19 @@ def _range_message(name: str, values: Mapping[str, str]) -> str:
     """
     lo, hi = _limits(BY_NAME[name].path)
     factor, unit = _display_unit(name, values)
-    named = "the height" if name.startswith("height") else noun(name)
+    named = _("the height") if name.startswith("height") else noun(name)
     if lo is not None and hi is not None and lo.inclusive and hi.inclusive:
-        span = f"from {plain(lo.value / factor)} to {plain(hi.value / factor)}"
+        span = _("from {low} to {high}").format(low=plain(lo.value / factor), high=plain(hi.value / factor))
     else:
         ends = []
         if lo is not None:
-            ends.append(f"{'at least' if lo.inclusive else 'above'} {plain(lo.value / factor)}")
+            lower = _("at least {value}") if lo.inclusive else _("above {value}")
+            ends.append(lower.format(value=plain(lo.value / factor)))
         if hi is not None:
-            ends.append(f"{'at most' if hi.inclusive else 'below'} {plain(hi.value / factor)}")
-        span = " and ".join(ends)
-    return f"Enter {named} {span} {unit}".strip() + "."
+            upper = _("at most {value}") if hi.inclusive else _("below {value}")
+            ends.append(upper.format(value=plain(hi.value / factor)))
+        span = ends[0] if len(ends) == 1 else _("{lower} and {upper}").format(lower=ends[0], upper=ends[1])
+    return _("Enter {noun} {span}.").format(noun=named, span=f"{span} {_(unit)}".strip())
 
 
 def _display_unit(name: str, values: Mapping[str, str]) -> tuple[float, str]:
@@ -186,7 +194,7 @@ def _display_unit(name: str, values: Mapping[str, str]) -> tuple[float, str]:
     if name in ("height", "height_ft", "height_in"):
         unit = values.get("height_unit")
         if unit == "ftin":
-            return M_PER_IN, "in in total"
+            return M_PER_IN, N_("in in total")
         return (0.01, "cm") if unit == "cm" else (1.0, "m")
     if name == "seat":
         return (M_PER_IN, "in") if values.get("seat_unit") == "in" else (0.01, "cm")
@@ -205,8 +213,8 @@ def _typed_number(text: str) -> tuple[float | None, str]:
     try:
         value = float(text)
     except ValueError:
-        return None, "a number"
-    return (value, "") if math.isfinite(value) else (None, "a finite number")
+        return None, N_("a number")
+    return (value, "") if math.isfinite(value) else (None, N_("a finite number"))
 
 
 def page_number(text: str, noun: str, name: str, errors: dict[str, str]) -> float | None:
@@ -217,7 +225,7 @@ def page_number(text: str, noun: str, name: str, errors: dict[str, str]) -> floa
     """
     value, wanted = _typed_number(text)
     if wanted:
-        errors.setdefault(name, f"Enter {noun} as {wanted}.")
+        errors.setdefault(name, _("Enter {noun} as {wanted}.").format(noun=noun, wanted=_(wanted)))
     return value
 
 
@@ -244,12 +252,12 @@ def _height_m(form: Form) -> float | None:
         if "height_ft" in form.errors or "height_in" in form.errors:
             return None
         if feet is None and inches is None:
-            form.refuse("height_ft", "Enter the height (feet and inches).")
+            form.refuse("height_ft", _("Enter the height (feet and inches)."))
             return None
         return ((feet or 0.0) * 12.0 + (inches or 0.0)) * M_PER_IN
     value = form.number("height")
     if value is None:
-        form.refuse("height", "Enter the height.")
+        form.refuse("height", _("Enter the height."))
         return None
     unit = form.values["height_unit"]
     question = slips.height("height", value, unit, form.values["height"], HEIGHT_LIMITS_M)
@@ -279,14 +287,14 @@ def _data(form: Form) -> dict[str, Any]:
     request: dict[str, Any] = {"patient": {"sex": v["sex"], "anthropometry": v["table"]}}
     mass = form.number("mass")
     if mass is None:
-        form.refuse("mass", "Enter the body mass.")
+        form.refuse("mass", _("Enter the body mass."))
     else:
         request["patient"]["body_mass_kg"] = mass * (KG_PER_LB if v["mass_unit"] == "lb" else 1.0)
     height = _height_m(form)
     if height is not None:
         request["patient"]["height_m"] = height
     if not v["sex"]:
-        form.refuse("sex", "Choose female or male (it selects the segment table).")
+        form.refuse("sex", _("Choose female or male (it selects the segment table)."))
     if v["pace"] != "custom":
         total = PACES[v["pace"]]
         _put(request, "motion.phase1_duration_s", PHASE1_SHARE * total)
@@ -316,9 +324,11 @@ def refuse_contract(form: Form, err: Mapping[str, Any]) -> None:
     """Name one refusal of the contract (an EstimateRequest location) beside the field that filled it."""
     name = form.field_of(".".join(str(p) for p in err["loc"]))
     words = (
-        f"Shorten the device's name to at most {err.get('ctx', {}).get('max_length')} characters."
+        _("Shorten the device's name to at most {n} characters.").format(
+            n=err.get("ctx", {}).get("max_length")
+        )
         if name == "device_name"
-        else page_message(err, model_schema(EstimateRequest), "the value")
+        else page_message(err, model_schema(EstimateRequest), _("the value"))
     )
     form.refuse(name, _range_message(name, form.values) if name in BY_NAME else words)
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping
 
+from app.i18n import _
 from app.web import words
 
 #: The lowest and highest height the contract takes, which a suggestion must be within. [m]
@@ -71,9 +72,9 @@ def percent(
         return None
     suggested = shown(100.0 * value)
     named = noun[:1].upper() + noun[1:]
-    message = words.PERCENT_QUESTION.format(suggested=suggested, noun=named, typed=typed)
-    no = words.NO.format(value=typed, unit="%") if takes(value) else ""
-    return Question(message, name, suggested, words.YES.format(value=suggested, unit="%"), no, typed)
+    message = _(words.PERCENT_QUESTION).format(suggested=suggested, noun=named, typed_percent=f"{typed} %")
+    no = _(words.NO).format(value=typed, unit="%") if takes(value) else ""
+    return Question(message, name, suggested, _(words.YES).format(value=suggested, unit="%"), no, typed)
 
 
 def height(name: str, value: float, unit: str, typed: str, limits: Limits) -> Question | None:
@@ -92,7 +93,7 @@ def height(name: str, value: float, unit: str, typed: str, limits: Limits) -> Qu
     if metres is None:
         return None
     suggested = f"{metres:.2f}" if unit == "m" else shown(100.0 * metres)
-    message = words.HEIGHT_QUESTION.format(
+    message = _(words.HEIGHT_QUESTION).format(
         metres=f"{metres:.2f}", centimetres=shown(100.0 * metres), typed=typed, unit=unit
     )
-    return Question(message, name, suggested, words.YES.format(value=suggested, unit=unit), "", typed)
+    return Question(message, name, suggested, _(words.YES).format(value=suggested, unit=unit), "", typed)

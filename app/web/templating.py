@@ -64,6 +64,9 @@ def round_number(
 
 TEMPLATES.env.filters["format"] = format_number
 TEMPLATES.env.filters["round"] = round_number
+# ``{{ label|t }}``: a sentence the code holds (a field's label, a choice's words), marked N_ there,
+# in the request's language; plain text, escaped as any value is (``_()`` is for the templates' own).
+TEMPLATES.env.filters["t"] = i18n.gettext
 
 
 @pass_context

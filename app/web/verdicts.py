@@ -13,15 +13,16 @@ from collections.abc import Mapping
 from typing import Final
 
 from app.contract.sizing import CheckOut, MotorJoint, SpeedPointOut
+from app.i18n import N_, _
 
 #: Each criterion's sentence: what the motor gives, what the joint needs (motor-shaft values).
 SENTENCES: Final = {
-    "peak_torque_nm": "gives {capacity} N·m peak, needs {need} N·m",
-    "cycle_rms_torque_nm": "gives {capacity} N·m continuous, needs {need} N·m (RMS over the cycle)",
-    "speed_rpm": "reaches {capacity} rpm, needs {need} rpm",
-    "torque_speed": "needs {need_percent} % of the torque it gives at speed (torque-speed line)",
-    "torque_at_speed": "gives {capacity} N·m at {speed} rpm, needs {need} N·m",
-    "power_w": "gives {capacity} W, needs {need} W",
+    "peak_torque_nm": N_("gives {capacity} N·m peak, needs {need} N·m"),
+    "cycle_rms_torque_nm": N_("gives {capacity} N·m continuous, needs {need} N·m (RMS over the cycle)"),
+    "speed_rpm": N_("reaches {capacity} rpm, needs {need} rpm"),
+    "torque_speed": N_("needs {need_percent} of the torque it gives at speed (torque-speed line)"),
+    "torque_at_speed": N_("gives {capacity} N·m at {speed} rpm, needs {need} N·m"),
+    "power_w": N_("gives {capacity} W, needs {need} W"),
 }
 #: The fewest and most significant figures a verdict's numbers are shown to.
 FIGURES: Final = (3, 6)
@@ -45,7 +46,8 @@ def _pair(need: float, capacity: float) -> tuple[str, str]:
         shown = figures(need, digits), figures(capacity, digits)
         if shown[0] != shown[1] or need == capacity:
             return shown
-    return (f"just over {shown[0]}" if need > capacity else f"just under {shown[0]}"), shown[1]
+    near = _("just over {value}") if need > capacity else _("just under {value}")
+    return near.format(value=shown[0]), shown[1]
 
 
 def verdict(criterion: str, check: CheckOut, at_speed: SpeedPointOut | None = None) -> str:
@@ -57,10 +59,10 @@ def verdict(criterion: str, check: CheckOut, at_speed: SpeedPointOut | None = No
     if criterion == "torque_speed" and at_speed is not None:
         need, capacity = _pair(at_speed.torque_nm, at_speed.available_torque_nm)
         speed = figures(at_speed.speed_rpm, FIGURES[0])
-        return SENTENCES["torque_at_speed"].format(need=need, capacity=capacity, speed=speed)
+        return _(SENTENCES["torque_at_speed"]).format(need=need, capacity=capacity, speed=speed)
     need, capacity = _pair(check.need, check.capacity)
-    percent, _ = _pair(100.0 * check.need, 100.0 * check.capacity)
-    return SENTENCES[criterion].format(need=need, capacity=capacity, need_percent=percent)
+    percent = _pair(100.0 * check.need, 100.0 * check.capacity)[0]
+    return _(SENTENCES[criterion]).format(need=need, capacity=capacity, need_percent=f"{percent} %")
 
 
 def closest(checks: Mapping[str, CheckOut]) -> str:

@@ -13,6 +13,7 @@ from typing import Final
 
 from app.contract.profiles import MIN_JOINT_PEAK_TORQUE_NM, MIN_JOINT_SPEED_RPM, NAME_LENGTH, NOTES_LENGTH
 from app.contract.words import plain_number
+from app.i18n import N_
 
 # Beside a field of the profile form.
 NAME_MISSING: Final = "Enter a name for the device: it is chosen by it."
@@ -123,11 +124,12 @@ def file_too_large(limit_bytes: int, whole_form: bool = False) -> str:
     return f"The file is larger than this server takes ({size}): choose a shorter file."
 
 
-# A value that looks typed in another unit: the question a page asks before it computes.
-PERCENT_QUESTION: Final = (
-    "Did you mean {suggested} %? {noun} is in per cent: {typed} % is less than a hundredth."
+# A value that looks typed in another unit: the question a page asks before it computes. A value
+# in per cent carries its sign ({typed_percent}: "0.3 %"): gettext reads "% is" as a format.
+PERCENT_QUESTION: Final = N_(
+    "Did you mean {suggested} %? {noun} is in per cent: {typed_percent} is less than a hundredth."
 )
-HEIGHT_QUESTION: Final = "Did you mean {metres} m ({centimetres} cm)? {typed} {unit} is not a height."
+HEIGHT_QUESTION: Final = N_("Did you mean {metres} m ({centimetres} cm)? {typed} {unit} is not a height.")
 #: The answers offered beside the question: the value suggested, or the value as typed.
-YES: Final = "Yes, {value} {unit}"
-NO: Final = "No, {value} {unit} is right"
+YES: Final = N_("Yes, {value} {unit}")
+NO: Final = N_("No, {value} {unit} is right")

@@ -67,6 +67,7 @@ def test_the_catalogue_compiles_and_is_read_by_the_pages() -> None:
         check=False,
     )
     assert run.returncode == 0, run.stderr
+    assert "error" not in run.stdout + run.stderr  # a translation whose placeholders differ
     assert LANGUAGES == ("en", "ms")
     with speaking("ms"):
         assert translations("ms").gettext("Not Found") == "Tidak dijumpai"
@@ -80,3 +81,13 @@ def test_english_is_the_source_and_outside_a_request_the_language_is_english() -
             assert gettext("Not Found") == "Not Found"
         assert current() == "ms"
     assert current() == "en"
+
+
+def test_every_label_the_form_composes_is_in_the_catalogue() -> None:
+    """The calculator's composed labels and nouns are translated whole (form_fields.COMPOSED)."""
+    from app.web import form_fields
+
+    held = {m.id for m in _entries()}
+    labels = {f.label for f in (*form_fields.NUMBERS, *form_fields.DEVICE_FIELDS)}
+    assert sorted(labels - held) == []
+    assert sorted(set(form_fields.NOUNS.values()) - held) == []
