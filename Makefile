@@ -116,7 +116,7 @@ $(TEST_STAMP): requirements/test.lock pyproject.toml $(CATALOGUES) | $(BIN)/pyth
 # (or any install) compiles them. Sorted and without line numbers, so a catalogue's diff
 # shows sentences, not moved lines.
 messages: $(TEST_STAMP)
-	$(BIN)/pybabel -q extract -F babel.cfg --sort-output --add-location=file --no-wrap \
+	$(BIN)/pybabel -q extract -F babel.cfg -k _t --sort-output --add-location=file --no-wrap \
 		--project "STS Torque" --copyright-holder "STS Torque" -o $(POT) .
 	$(BIN)/pybabel -q update -i $(POT) -d $(LOCALE_DIR) -D messages --no-wrap --ignore-obsolete
 	$(COMPILE)

@@ -23,6 +23,7 @@ from pydantic import ValidationError
 from app.contract.problems import FieldProblem, field_problems
 from app.contract.sizing import MotorIn
 from app.contract.words import allowed_range, model_schema
+from app.i18n import N_
 from estimator.spreadsheet import Dialect, dialect_of, grouped_number, too_many_cells
 
 #: Columns of an uploaded motor list; the first five are required.
@@ -38,7 +39,7 @@ MOTOR_COLUMNS: Final = (
 )
 MAX_MOTORS: Final = 500
 #: The motor CSV's format in words, for the page and the API's description.
-MOTOR_CSV_FORMAT: Final = (
+MOTOR_CSV_FORMAT: Final = N_(
     "Header: name, continuous_torque_nm, peak_torque_nm, max_speed_rpm, gear_ratio; optional "
     "gear_efficiency in per cent (0-1 also accepted), rotor_inertia_kg_m2, max_power_w. Headers "
     'in words with the unit in brackets are read too ("Peak torque (Nm)", "Rotor inertia '

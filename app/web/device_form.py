@@ -11,6 +11,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any, Final
 
+from app.i18n import _
 from app.web.form_fields import (
     DEVICE_FIELDS,
     DEVICE_LABELS,
@@ -80,7 +81,9 @@ def device_request(form: Form) -> dict[str, Any] | None:
             ):
                 form.refuse(
                     f"dev_{segment}_mass",
-                    f"Enter the {PART_LABELS[segment].lower()} part's mass, or clear its centre and inertia.",
+                    _("Enter the {part} part's mass, or clear its centre and inertia.").format(
+                        part=_(PART_LABELS[segment]).lower()
+                    ),
                 )
             continue
         part: dict[str, Any] = {"segment": segment, "mass_kg": mass * factor}

@@ -62,6 +62,17 @@ REPLACES_LABELS: Final = {
 #: Text fields, kept as typed.
 TEXTS: Final = ("device_name",)
 TRAJECTORY_LABELS: Final = {name: kind.label for name, kind in TRAJECTORY_KINDS.items()}
+#: The registries' words the pages show, marked for the catalogue: the domain (estimator/) stays
+#: free of the web's gettext, so its tables' and trajectories' labels are listed here, and
+#: tests/app/test_catalogue.py checks that every one the registries hold is.
+REGISTRY_WORDS: Final = (
+    N_("de Leva 1996 (J Biomech 29:1223), Table 4, sex-specific"),
+    N_("Winter 2009 (Dempster), Table 4.1, one male table"),
+    N_("young adult athletes"),
+    N_("adults"),
+    N_("Balanced: the trunk keeps the centre of mass over the feet (default)"),
+    N_("All three joints together in joint space (to compare with joint-space studies)"),
+)
 
 
 @dataclass(frozen=True)
@@ -228,6 +239,12 @@ COMPOSED: Final = (
     N_("ankle"),
     N_("knee"),
     N_("hip"),
+    N_("shank"),
+    N_("thigh"),
+    N_("hat"),
+    N_("foot"),
+    N_("Exoskeleton"),
+    N_("Prosthesis"),
     N_("the height in feet"),
     N_("the height's inches"),
     N_("the shank part's mass"),

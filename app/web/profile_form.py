@@ -25,6 +25,7 @@ from pydantic import ValidationError
 from app.contract.device import DeviceIn, DevicePartIn
 from app.contract.profiles import ActuatorIn, DeviceProfileIn, too_small
 from app.contract.words import model_schema, page_message
+from app.i18n import _
 from app.web import forms, motor_fields, words
 from app.web.device_form import SECTION_FIELDS
 from estimator.device import PART_SEGMENTS
@@ -95,7 +96,7 @@ def _actuators(values: Mapping[str, str], errors: dict[str, str]) -> dict[str, A
             actuator["actuators"] = int(count) if count.is_integer() else count
         actuators[joint] = actuator
     if not actuators:
-        errors["powered"] = words.NO_POWERED_JOINT
+        errors["powered"] = _(words.NO_POWERED_JOINT)
     return actuators
 
 
@@ -106,12 +107,12 @@ def _field_and_words(err: Mapping[str, Any]) -> tuple[str, str]:
     schema = model_schema(DeviceProfileIn)
     if loc[0] == "name":
         if kind == "string_too_short":
-            return "name", words.NAME_MISSING
-        return "name", words.NAME_TOO_LONG if kind == "string_too_long" else words.NAME_ONE_LINE
+            return "name", _(words.NAME_MISSING)
+        return "name", words.name_too_long() if kind == "string_too_long" else _(words.NAME_ONE_LINE)
     if loc[0] == "notes":
-        return "notes", words.NOTES_TOO_LONG
+        return "notes", words.notes_too_long()
     if loc[0] == "safety_factor":
-        return "safety_factor", page_message(err, schema, words.SAFETY_FACTOR, unit="")
+        return "safety_factor", page_message(err, schema, _(words.SAFETY_FACTOR), unit="")
     if loc[0] == "actuators" and len(loc) >= 3 and loc[1] in JOINTS:
         joint = loc[1]
         if loc[2] == "actuators":
@@ -119,13 +120,13 @@ def _field_and_words(err: Mapping[str, Any]) -> tuple[str, str]:
         if loc[3:4] == ("name",):
             return f"{joint}_motor", words.motor_name_missing(joint)
         return motor_fields.refusal(err, schema, loc[3:], f"{joint}_", words.motor_owner(joint))
-    return "powered", words.NO_POWERED_JOINT
+    return "powered", _(words.NO_POWERED_JOINT)
 
 
 def _too_small(form: forms.Form, profile: DeviceProfileIn) -> None:
     """Refuse the motors too small to be a joint's actuator (the contract's rule), in the page's words."""
     for problem in too_small(profile):
-        _, joint, _, key = problem.field.split(".")
+        _actuators, joint, _motor, key = problem.field.split(".")
         motor = profile.actuators[joint].motor  # type: ignore[index]
         if key == "peak_torque_nm":
             at_joint = motor.peak_torque_nm * motor.gear_ratio * motor.gear_efficiency
@@ -142,11 +143,11 @@ def profile_of(form: forms.Form) -> DeviceProfileIn | None:
     worn = forms.Form(values={name: values[name] for name in SECTION_FIELDS})
     device: DeviceIn | None = None
     if values["device"] == "none":
-        form.errors["device"] = words.KIND_MISSING
+        form.errors["device"] = _(words.KIND_MISSING)
     else:
         device = forms.device_in(worn)
         form.errors.update(worn.errors)
-    safety = forms.page_number(values["safety_factor"], words.SAFETY_FACTOR, "safety_factor", form.errors)
+    safety = forms.page_number(values["safety_factor"], _(words.SAFETY_FACTOR), "safety_factor", form.errors)
     body: dict[str, Any] = {
         "name": values["name"],
         "notes": values["notes"],
@@ -251,7 +252,7 @@ def _actuator_values(joint: str, actuator: ActuatorIn | None) -> dict[str, str]:
         f"{joint}_motor": motor.name,
         f"{joint}_count": str(actuator.actuators),
     }
-    for suffix, key, _, _ in motor_fields.MOTOR_FIELDS:
+    for suffix, key, *_unused in motor_fields.MOTOR_FIELDS:
         value = getattr(motor, key)
         values[f"{joint}_{suffix}"] = "" if value is None else shown(value, 100 if suffix == "eff" else 1)
     return values

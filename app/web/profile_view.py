@@ -11,6 +11,7 @@ from dataclasses import dataclass
 from typing import Final
 
 from app.contract.profiles import DeviceProfileIn, DeviceProfileOut, DeviceProfileVersionOut
+from app.i18n import _
 from app.service.estimate import device_of
 from app.web import motor_fields, words
 from app.web.form_fields import BY_NAME, DEVICE_LABELS, REPLACES, REPLACES_LABELS
@@ -60,20 +61,20 @@ def _with_unit(value: float, unit: str, scale: int = 1) -> str:
 
 def _device_rows(profile: DeviceProfileIn) -> list[Row]:
     device, labels = profile.device, words.PROFILE_ROWS
-    rows = [Row("kind", labels["kind"], DEVICE_LABELS[device.kind])]
+    rows = [Row("kind", _(labels["kind"]), _(DEVICE_LABELS[device.kind]))]
     if device.name:
-        rows.append(Row("device_name", labels["device_name"], device.name))
+        rows.append(Row("device_name", _(labels["device_name"]), device.name))
     legs = device.legs or ("one" if device.kind == "prosthesis" else "both")
-    rows.append(Row("legs", labels["legs"], words.LEGS[legs]))
+    rows.append(Row("legs", _(labels["legs"]), _(words.LEGS[legs])))
     if device.side:
-        rows.append(Row("side", labels["side"], words.SIDES[device.side]))
+        rows.append(Row("side", _(labels["side"]), _(words.SIDES[device.side])))
     if device.replaces:
         choice = next((k for k, v in REPLACES.items() if set(v) == set(device.replaces)), None)
-        text = REPLACES_LABELS[choice] if choice else ", ".join(device.replaces)
-        rows.append(Row("replaces", labels["replaces"], text))
+        text = _(REPLACES_LABELS[choice]) if choice else ", ".join(device.replaces)
+        rows.append(Row("replaces", _(labels["replaces"]), text))
     if device.residual_length_fraction is not None:
         rows.append(
-            Row("residual", labels["residual"], _with_unit(device.residual_length_fraction, "%", 100))
+            Row("residual", _(labels["residual"]), _with_unit(device.residual_length_fraction, "%", 100))
         )
     seen: dict[str, int] = {}
     for part in device.parts:
@@ -99,14 +100,16 @@ def _joint_rows(profile: DeviceProfileIn) -> list[Row]:
     for joint in JOINTS:
         actuator = profile.actuators.get(joint)
         if actuator is None:
-            rows.append(Row(f"{joint}.motor", words.joint_row(joint, "motor"), words.UNPOWERED))
+            rows.append(Row(f"{joint}.motor", words.joint_row(joint, "motor"), _(words.UNPOWERED)))
             continue
         motor = actuator.motor
         rows.append(Row(f"{joint}.motor", words.joint_row(joint, "motor"), motor.name))
         for suffix, key, label, unit in motor_fields.MOTOR_FIELDS:
             value = getattr(motor, key)
             text = (
-                words.NOT_GIVEN if value is None else _with_unit(value, unit, 100 if suffix == "eff" else 1)
+                _(words.NOT_GIVEN)
+                if value is None
+                else _with_unit(value, unit, 100 if suffix == "eff" else 1)
             )
             rows.append(Row(f"{joint}.{suffix}", words.joint_row(joint, label.lower()), text))
         rows.append(
@@ -119,11 +122,11 @@ def rows(profile: DeviceProfileIn) -> list[Row]:
     """Return every value of ``profile`` as a row, in the form's order."""
     labels = words.PROFILE_ROWS
     return [
-        Row("name", labels["name"], profile.name),
-        Row("safety_factor", labels["safety_factor"], _with_unit(profile.safety_factor, words.TIMES)),
+        Row("name", _(labels["name"]), profile.name),
+        Row("safety_factor", _(labels["safety_factor"]), _with_unit(profile.safety_factor, words.TIMES)),
         *_device_rows(profile),
         *_joint_rows(profile),
-        Row("notes", labels["notes"], profile.notes or words.NOT_GIVEN),
+        Row("notes", _(labels["notes"]), profile.notes or _(words.NOT_GIVEN)),
     ]
 
 

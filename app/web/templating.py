@@ -62,11 +62,25 @@ def round_number(
     return do_round(value, precision, method) + 0.0  # IEEE 754: -0.0 + 0.0 is +0.0
 
 
+@pass_context
+def plain_gettext(context: Any, message: str) -> str:
+    """Return ``message`` in the request's language, as plain text (the ``t`` filter, ``_t``).
+
+    It takes the context so that Jinja never folds it as a constant at compile time: a
+    ``"Thigh"|t`` evaluated once, in whatever language the first page was, would stay so.
+    """
+    return i18n.gettext(message)
+
+
 TEMPLATES.env.filters["format"] = format_number
 TEMPLATES.env.filters["round"] = round_number
 # ``{{ label|t }}``: a sentence the code holds (a field's label, a choice's words), marked N_ there,
 # in the request's language; plain text, escaped as any value is (``_()`` is for the templates' own).
-TEMPLATES.env.filters["t"] = i18n.gettext
+TEMPLATES.env.filters["t"] = plain_gettext
+# ``_t("...")``: the templates' own sentence as plain text, escaped as a value is, where it is handed
+# to a macro as a value (a hint): "file's" then stays "file&#39;s" as it always was. `make messages`
+# extracts it as it does ``_``.
+TEMPLATES.env.globals["_t"] = plain_gettext
 
 
 @pass_context

@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 from babel.messages.catalog import Catalog, Message
-from babel.messages.extract import extract_from_dir
+from babel.messages.extract import DEFAULT_KEYWORDS, extract_from_dir
 from babel.messages.pofile import read_po
 
 from app.i18n import LANGUAGES, LOCALE_DIR, current, gettext, speaking, translations
@@ -33,7 +33,8 @@ def _extracted() -> set[str]:
     method_map = [("app/**.py", "python"), ("templates/**.html", "jinja2")]
     options = {"templates/**.html": {"extensions": "jinja2.ext.i18n"}}
     found = set()
-    for _, _, message, _, _ in extract_from_dir(str(ROOT), method_map, options):
+    keywords = {**DEFAULT_KEYWORDS, "_t": None}  # as `make messages` extracts (-k _t)
+    for _, _, message, _, _ in extract_from_dir(str(ROOT), method_map, options, keywords=keywords):
         found.add(message if isinstance(message, str) else message[0])
     return found
 
@@ -91,3 +92,16 @@ def test_every_label_the_form_composes_is_in_the_catalogue() -> None:
     labels = {f.label for f in (*form_fields.NUMBERS, *form_fields.DEVICE_FIELDS)}
     assert sorted(labels - held) == []
     assert sorted(set(form_fields.NOUNS.values()) - held) == []
+
+
+def test_every_registry_label_a_page_shows_is_in_the_catalogue() -> None:
+    """The tables' and trajectories' labels, held by the domain in English (form_fields.REGISTRY_WORDS)."""
+    from estimator.body.anthropometry import ANTHROPOMETRIC_TABLES
+    from estimator.motion.trajectory import TRAJECTORY_KINDS
+
+    held = {m.id for m in _entries()}
+    shown = {t.label for t in ANTHROPOMETRIC_TABLES.values()} | {
+        t.population for t in ANTHROPOMETRIC_TABLES.values()
+    }
+    shown |= {k.label for k in TRAJECTORY_KINDS.values()}
+    assert sorted(shown - held) == []

@@ -18,6 +18,7 @@ from fastapi.responses import HTMLResponse, RedirectResponse
 
 from app.contract.problems import ProblemError
 from app.contract.profiles import DeviceProfileIn, DeviceProfileOut
+from app.i18n import _
 from app.service import profiles
 from app.web import forms, motor_fields, profile_form, profile_view, words
 from app.web.device_form import section_context
@@ -67,7 +68,7 @@ def new_page(request: Request) -> Response:
 def _refused_name(form: forms.Form, exc: ProblemError) -> bool:
     """Put a name the store refused (a live profile has it) beside its field; False for another refusal."""
     if exc.problem.status == 409 and [e.field for e in exc.problem.errors] == ["name"]:
-        form.errors["name"] = words.TAKEN.format(name=form.values["name"])
+        form.errors["name"] = _(words.TAKEN).format(name=form.values["name"])
         return True
     return False
 
@@ -171,7 +172,7 @@ async def sign_in_post(request: Request) -> Response:
     posted = await posted_form(request, "/devices/sign-in")
     back = safe_back(str(posted.get("next", "")))
     if sign_in(request, str(posted.get("key", "")).strip()) is None:
-        form = forms.Form(values={}, errors={WRONG_KEY: words.WRONG_KEY})
+        form = forms.Form(values={}, errors={WRONG_KEY: _(words.WRONG_KEY)})
         response = render(request, "device_sign_in.html", context(request, back=back, form=form), form.errors)
         response.status_code = 403
         return response

@@ -20,6 +20,7 @@ from app.contract.estimate import EstimateRequest
 from app.contract.problems import FieldProblem
 from app.contract.sizing import DutyCycleIn, MotorCheckRequest, MotorCheckResponse, MotorIn
 from app.contract.words import model_schema
+from app.i18n import N_, _
 from app.middleware import BodyTooLargeError
 from app.service.estimate import to_domain
 from app.service.sizing import MOTOR_CSV_FORMAT, motor_check, motors_from_csv
@@ -31,7 +32,7 @@ router = APIRouter(include_in_schema=False)
 
 #: The candidate's fields on the page: its name, then a motor's (:mod:`app.web.motor_fields`).
 MOTOR_FIELDS: Final = (
-    ("m_name", "name", "Motor name", ""),
+    ("m_name", "name", N_("Motor name"), ""),
     *((f"m_{suffix}", key, label, unit) for suffix, key, label, unit in motor_fields.MOTOR_FIELDS),
 )
 #: The duty cycle's fields and what they show at first: rises per hour, standing time [s].
@@ -44,7 +45,7 @@ def _motor_form(values: Mapping[str, str], errors: dict[str, str]) -> MotorIn | 
         return None
     body: dict[str, Any] = {
         "name": values.get("m_name") or "candidate",
-        **motor_fields.read(values, "m_", "the motor's", errors),
+        **motor_fields.read(values, "m_", motor_fields.OWNER, errors),
     }
     if errors:
         return None
@@ -52,7 +53,9 @@ def _motor_form(values: Mapping[str, str], errors: dict[str, str]) -> MotorIn | 
         return MotorIn.model_validate(body)
     except ValidationError as exc:
         for err in exc.errors(include_url=False, include_input=False):
-            field, message = motor_fields.refusal(err, model_schema(MotorIn), err["loc"], "m_", "the motor's")
+            field, message = motor_fields.refusal(
+                err, model_schema(MotorIn), err["loc"], "m_", motor_fields.OWNER
+            )
             errors.setdefault(field, message)
         return None
 
@@ -105,7 +108,7 @@ class MotorsForm:
                 }
             )
         except (ValueError, ValidationError):
-            errors["rises"] = "Enter rises per hour (above 0, at most 600) and a standing time in seconds."
+            errors["rises"] = _("Enter rises per hour (above 0, at most 600) and a standing time in seconds.")
             return None
 
     def _candidates(
@@ -118,7 +121,7 @@ class MotorsForm:
         if single is not None:
             motors.append(single)
         if not motors and not problems and not errors:
-            errors["m_peak"] = "Type in a candidate motor or choose a CSV file of candidates."
+            errors["m_peak"] = _("Type in a candidate motor or choose a CSV file of candidates.")
         return motors, problems
 
     def render(self, request: Request) -> Response:

@@ -19,6 +19,7 @@ from fastapi.responses import HTMLResponse
 from app.contract.estimate import EstimateRequest, ProfileOut
 from app.contract.joints import ANGLE
 from app.heavy import turn
+from app.i18n import N_, _
 from app.middleware import BodyTooLargeError
 from app.service.estimate import (
     Processing,
@@ -38,12 +39,12 @@ from estimator.recorded.smoothing import DEFAULT_CUTOFF_HZ
 router = APIRouter(include_in_schema=False)
 #: The page's own numbers as first shown, each with how messages name it.
 NUMBERS: Final = {
-    "seat_off": ("", "the seat-off time"),
-    "cutoff": (f"{DEFAULT_CUTOFF_HZ:g}", "the cut-off frequency"),
-    "start": ("", "the time to analyse from"),
-    "end": ("", "the time to analyse to"),
-    "ankle_x": ("", "the ankle's forward position"),
-    "ankle_z": ("", "the ankle's height"),
+    "seat_off": ("", N_("the seat-off time")),
+    "cutoff": (f"{DEFAULT_CUTOFF_HZ:g}", N_("the cut-off frequency")),
+    "start": ("", N_("the time to analyse from")),
+    "end": ("", N_("the time to analyse to")),
+    "ankle_x": ("", N_("the ankle's forward position")),
+    "ankle_z": ("", N_("the ankle's height")),
 }
 #: The page's tick boxes: no chair, and forces whose x points backward.
 BOXES: Final = ("no_chair", "x_backward")
@@ -64,12 +65,12 @@ async def _text(upload: object, part: str, errors: dict[str, str], limit: int) -
         return None, ""
     raw = await upload.read(limit + 1)  # type: ignore[attr-defined]
     if len(raw) > limit:
-        errors[part] = f"The file is larger than {limit / 1e6:g} MB."
+        errors[part] = _("The file is larger than {size} MB.").format(size=f"{limit / 1e6:g}")
         return None, ""
     try:
         return raw.decode("utf-8-sig"), str(getattr(upload, "filename", ""))
     except UnicodeDecodeError:
-        errors[part] = "The file must be UTF-8 text (CSV or OpenSim .mot/.sto)."
+        errors[part] = _("The file must be UTF-8 text (CSV or OpenSim .mot/.sto).")
         return None, ""
 
 
@@ -77,7 +78,7 @@ async def _text(upload: object, part: str, errors: dict[str, str], limit: int) -
 class RecordedForm:
     """The upload form: its numbers and boxes as typed, the files' text, and what was refused."""
 
-    values: dict[str, str] = field(default_factory=lambda: {k: v for k, (v, _) in NUMBERS.items()})
+    values: dict[str, str] = field(default_factory=lambda: {k: v for k, (v, _noun) in NUMBERS.items()})
     errors: dict[str, str] = field(default_factory=dict)
     typed: dict[str, str] | None = None
     text: str | None = None
@@ -102,8 +103,8 @@ class RecordedForm:
             limit = settings.max_upload_bytes
             form.text, form.name = await _text(posted.get("file"), "file", form.errors, limit)
             if form.text is None and "file" not in form.errors:
-                form.errors["file"] = "Choose the recording to upload."
-            form.plates, _ = await _text(posted.get("forces"), "forces", form.errors, limit)
+                form.errors["file"] = _("Choose the recording to upload.")
+            form.plates, _plates_name = await _text(posted.get("forces"), "forces", form.errors, limit)
         finally:
             await posted.close()  # nothing of the upload outlives the request
         return form
@@ -111,7 +112,8 @@ class RecordedForm:
     def numbers(self) -> dict[str, float | None] | None:
         """Return the page's numbers (None where empty), or None with the refused ones' errors set."""
         number = {
-            k: forms.page_number(self.values[k], noun, k, self.errors) for k, (_, noun) in NUMBERS.items()
+            k: forms.page_number(self.values[k], _(noun), k, self.errors)
+            for k, (_first, noun) in NUMBERS.items()
         }
         return None if self.errors else number
 

@@ -19,6 +19,7 @@ from pydantic import ValidationError
 from app.contract.simulate import MotorsIn, SimulateRequest
 from app.contract.words import model_schema, page_message
 from app.heavy import HeavyTurn
+from app.i18n import N_, gettext
 from app.service.simulate import rated_at, run_simulation
 from app.web import answer, charts, forms, motor_fields
 from app.web.templating import page_context, render
@@ -29,10 +30,12 @@ router = APIRouter(include_in_schema=False)
 
 #: The controller's fields and how messages name them.
 CONTROL_NOUNS: Final = {
-    "bandwidth": "the bandwidth",
-    "damping": "the damping ratio",
-    "rate": "the sample rate",
+    "bandwidth": N_("the bandwidth"),
+    "damping": N_("the damping ratio"),
+    "rate": N_("the sample rate"),
 }
+#: Each controller's name in a sentence ("Under computed torque control").
+CONTROLLER_WORDS: Final = {"computed_torque": N_("computed torque"), "pd": N_("pd")}
 CONTROL_DEFAULTS: Final = {"controller": "computed_torque", "bandwidth": "4", "damping": "1", "rate": "1000"}
 #: Points per chart curve at most.
 CHART_POINTS: Final = 500
@@ -50,10 +53,10 @@ def _request(values: dict[str, str], estimate_request: Any, errors: dict[str, st
     for joint in JOINTS:
         motors[joint] = {
             "name": f"{joint} motor",
-            **motor_fields.read(values, f"{joint}_", f"the {joint} motor's", errors),
+            **motor_fields.read(values, f"{joint}_", motor_fields.JOINT_OWNERS[joint], errors),
         }
     control = {
-        name: forms.page_number(values.get(name, ""), noun, name, errors)
+        name: forms.page_number(values.get(name, ""), gettext(noun), name, errors)
         for name, noun in CONTROL_NOUNS.items()
     }
     if errors:
@@ -77,11 +80,11 @@ def _request(values: dict[str, str], estimate_request: Any, errors: dict[str, st
         for err in exc.errors(include_url=False, include_input=False):
             loc = [str(p) for p in err["loc"]]
             if loc[:1] == ["motors"] and len(loc) >= 2:
-                owner = f"the {loc[1]} motor's"
+                owner = motor_fields.JOINT_OWNERS.get(str(loc[1]), motor_fields.OWNER)
                 name, message = motor_fields.refusal(err, schema, loc[2:], f"{loc[1]}_", owner)
             else:
                 name = where.get(loc[-1], "rate")
-                message = page_message(err, schema, CONTROL_NOUNS[name])
+                message = page_message(err, schema, gettext(CONTROL_NOUNS[name]))
             errors.setdefault(name, message)
         return None
 
@@ -102,6 +105,7 @@ def simulate_page(request: Request) -> Response:
     context = page_context(
         request,
         motor_fields=motor_fields.MOTOR_FIELDS,
+        controller_words=CONTROLLER_WORDS,
         result=None,
         patient_hidden=[
             (k, v) for k, v in patient_form.values.items() if v and k != "submitted" and k in query

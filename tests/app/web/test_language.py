@@ -116,3 +116,18 @@ def test_the_api_keeps_its_english_names_whatever_the_cookie() -> None:
     assert r.status_code == 200
     assert "set-cookie" not in r.headers
     assert set(r.json()) >= {"joints", "model", "warnings"}
+
+
+def test_two_languages_in_turn_each_get_their_own_words() -> None:
+    """A template's words are looked up per request, never fixed by the first page rendered.
+
+    ``"Residual limb's remaining length"|t`` in templates/_device.html is a constant Jinja
+    could fold at compile time; the filter takes the context so that it does not.
+    """
+    client = TestClient(app)
+    label = "label[for=residual]"
+    for language, words in [("en", "Residual limb"), ("ms", "Panjang anggota baki"), ("en", "Residual limb")]:
+        soup = _page(client, "/", params={"lang": language})
+        found = soup.select_one(label)
+        assert found is not None
+        assert found.get_text().startswith(words), language

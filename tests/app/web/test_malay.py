@@ -1,0 +1,164 @@
+"""Every page, warning and refusal translated so far, rendered in Malay: no English sentence left.
+
+How English is found: the page's visible text and the attributes a person reads or hears
+(``aria-label``, ``title``, ``alt``, ``placeholder``, an ``<option>``'s text, a button's
+value) are split into words, and a word of :data:`ENGLISH` is English left on the page.
+:data:`ENGLISH` holds common English words that are not Malay words and are not units:
+function words ("the", "and", "of", "with", "from") that any English sentence has, and the
+pages' own words ("torque", "patient", "device", "knee") that a half-translated sentence would
+keep. Words Malay shares with English ("unit", "motor", "gear", "model", "set") are left out,
+as are units and symbols (N·m, rpm, kg, m, s, "in" for inches), numbers, the product's name,
+names and citations (de Leva 1996, J Biomech) are not in it, and text marked ``lang="en"``
+(the switch's "English") is English on purpose, as are a file's column names (``knee_flexion_deg``)
+and a literal quoted as it is typed (a CSV header such as "Peak torque (Nm)"). The list is a
+heuristic, not a dictionary: it catches a sentence left in English, since a sentence has a
+function word, and may miss a lone label; the catalogue test (tests/app/test_catalogue.py)
+checks the rest is translated.
+
+A page not translated yet is named in :data:`NOT_YET`: its test is expected to fail (strict),
+so it fails loudly, as a reminder to take it off the list, once the page is translated.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterator
+from typing import Any
+
+import pytest
+from bs4 import BeautifulSoup, Tag
+from fastapi.testclient import TestClient
+
+from app.main import create_app
+from app.settings import Settings
+from tests.app.fit_profile import KNEE_HIP
+
+LOOPBACK = ("127.0.0.1", 50000)
+#: The fit's test profile, its names and notes (typed by whoever set it up) in Malay.
+PROFILE = {
+    **KNEE_HIP,
+    "name": "Eksoskeleton lutut-pinggul 12 kg",
+    "device": {**KNEE_HIP["device"], "name": "Eksoskeleton ujian"},
+    "actuators": {
+        j: {**a, "motor": {**a["motor"], "name": "pemacu"}} for j, a in KNEE_HIP["actuators"].items()
+    },
+    "notes": "Profil ujian padanan.",
+}
+
+_WORDS = """
+    the and of to is are was were be been with for from this that these those each or not by as it
+    its which what when where who how than then into over under has have can may must will would
+    should could all any every more less only also here there about after before between without
+    within your you we our they their an if else do does yes enter choose check send see show shows
+    give gives given needs need use used leave make fit fits peak rise stand standing seated sitting
+    chair seat knee ankle hip thigh shank foot feet trunk leg legs mass height body patient patients
+    device devices torque speed power motion phase safety factor ratio efficiency assist continuous
+    rating ratings result results table value values file download upload recorded simulation
+    balance answer joint joints actuator actuators many optional required default none nothing skip
+    content form change calculate stored worn wears left right both one two three cent percent
+    duration pace typical brisk slow very explicit advanced measured segment segments posture
+    postures share supplies bilateral carries half gives report name names which whole remains empty
+    point centre inertia length heel toe tip ahead behind negative female male sex selects tools
+    colophon numbers sizing aid prescription motor's
+"""
+ENGLISH = frozenset(_WORDS.split())
+#: Texts that are names, shown as they are in every language.
+NAMES = ("STS Torque", "de Leva", "Winter", "Dempster", "J Biomech", "OpenSim", "Pinocchio")
+#: The attributes a person reads or hears.
+READ_ATTRIBUTES = ("aria-label", "title", "alt", "placeholder")
+
+QUERY = "mass=75&mass_unit=kg&height=175&height_unit=cm&sex=male"
+#: Each page and state: its name, then the address it is asked at.
+PAGES = {
+    "calculator, empty": "/",
+    "calculator, refusals and questions": "/?mass=7x&height=17&height_unit=m&sex=&assist=0.3&gear=0",
+    "calculator, heights": "/?mass=75&height_unit=ftin&sex=male",
+    "calculator, results": f"/?{QUERY}",
+    "motor check, empty": "/motors",
+    "motor check, patient": f"/motors?{QUERY}",
+    "recorded rise, empty": "/recorded",
+    "simulate, empty": "/simulate",
+    "simulate, patient": f"/simulate?{QUERY}",
+    "simulate, refusals": "/simulate?mass=abc&height=175&height_unit=cm&sex=male",
+    "devices": "/devices",
+    "devices, retired too": "/devices?retired=1",
+    "new device profile": "/devices/new",
+    "device profile, edit": "/devices/{id}/edit",
+    "device profile, history": "/devices/{id}/history",
+    "device profile, version 1": "/devices/{id}/versions/1",
+    "device profile, retire": "/devices/{id}/retire",
+    "device profile, sign in": "/devices/sign-in",
+    "calculator, with a stored device": f"/?{QUERY}&profile={{id}}",
+    "fit": f"/devices/{{id}}/fit?{QUERY}",
+    "fit, empty": "/devices/{id}/fit",
+    "fit, settings sheet": f"/devices/{{id}}/fit/sheet?{QUERY}",
+    "population": "/population",
+    "sweep": f"/sweep?{QUERY}",
+}
+#: The pages not translated yet (issue 28: another change is rewriting them), each with why.
+NOT_YET = {
+    "calculator, results": "templates/_results.html and the cautions of estimator/estimate/cautions.py",
+    "calculator, with a stored device": "templates/_results.html, beside the fit's summary",
+    "fit": "templates/fit.html and its results",
+    "fit, empty": "templates/fit.html",
+    "fit, settings sheet": "templates/fit_sheet.html and templates/_fit_parts.html",
+    "simulate, patient": "the simulation's charts (templates/_charts.html) and its verdict's reasons",
+    "population": "templates/population.html",
+    "sweep": "templates/sweep.html and the sweep charts",
+}
+
+
+def english_left(html: str) -> list[str]:
+    """Return each text of ``html`` a person reads that holds a word of :data:`ENGLISH`."""
+    soup = BeautifulSoup(html, "html.parser")
+    for hidden in soup.select("script, style, [lang=en]"):
+        hidden.decompose()
+    texts = [
+        str(s) for s in soup.find_all(string=True) if s.parent is not None and s.parent.name != "[document]"
+    ]
+    for tag in soup.find_all(True):
+        assert isinstance(tag, Tag)
+        texts += [str(tag[a]) for a in READ_ATTRIBUTES if tag.has_attr(a)]
+        if tag.name in ("input", "button") and tag.get("type") in ("submit", "button"):
+            texts.append(str(tag.get("value", "")))
+    left = []
+    for text in texts:
+        for name in NAMES:
+            text = text.replace(name, "")
+        text = re.sub(r'"[^"]*"', "", text)  # a literal quoted as typed: a CSV header, an example
+        words = re.findall(r"[A-Za-z][A-Za-z_]*(?:'[a-z]+)?", text)
+        if any(word.lower() in ENGLISH for word in words if "_" not in word):  # not a file's column
+            left.append(" ".join(text.split()))
+    return left
+
+
+@pytest.fixture(scope="module")
+def client(tmp_path_factory: pytest.TempPathFactory) -> Iterator[TestClient]:
+    """A browser in Malay on the server's own machine (so it may edit), one device profile stored."""
+    url = f"sqlite:///{tmp_path_factory.mktemp('malay') / 'profiles.sqlite3'}"
+    with TestClient(create_app(Settings(database_url=url)), client=LOOPBACK, cookies={"lang": "ms"}) as c:
+        made = c.post("/api/v1/devices", json=PROFILE)
+        assert made.status_code == 201, made.text
+        c.profile_id = made.json()["id"]  # type: ignore[attr-defined]
+        yield c
+
+
+def _param(name: str) -> Any:
+    if name in NOT_YET:
+        return pytest.param(name, marks=pytest.mark.xfail(strict=True, reason=f"not yet: {NOT_YET[name]}"))
+    return name
+
+
+@pytest.mark.parametrize("name", [_param(name) for name in PAGES])
+def test_the_page_in_malay_has_no_english_left(client: TestClient, name: str) -> None:
+    r = client.get(PAGES[name].replace("{id}", client.profile_id))  # type: ignore[attr-defined]
+    assert r.status_code in (200, 422), r.text[:300]
+    assert 'lang="ms"' in r.text[:200]
+    assert english_left(r.text) == []
+
+
+def test_the_heuristic_finds_an_english_sentence_and_passes_malay() -> None:
+    assert english_left("<p>Enter the body mass.</p>") == ["Enter the body mass."]
+    assert english_left('<p>Masukkan jisim badan.</p><a lang="en">English</a>') == []
+    assert english_left('<input aria-label="Patient, motion and device">') == ["Patient, motion and device"]
+    assert english_left("<p>150.2 N·m, 3000 rpm, 1.75 m, 5 ft 9 in, de Leva 1996</p>") == []
