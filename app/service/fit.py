@@ -29,6 +29,7 @@ from app.contract.fit import Covered, FitRequest, FitResponse
 from app.contract.problems import FieldProblem, Problem, ProblemError, http_problem
 from app.contract.profiles import DeviceProfileOut, DeviceProfileVersionOut
 from app.contract.sizing import DutyCycleIn
+from app.i18n import gettext
 from app.service import fit_words, profiles
 from app.service.estimate import device_of, finish, to_domain
 from app.service.files import rows_csv
@@ -71,7 +72,7 @@ def stored(store: Store, profile_id: str, version: int | None = None) -> Stands:
     """
     current = profiles.read(store, profile_id)
     if current.retired:
-        words = fit_words.RETIRED.format(id=profile_id)
+        words = gettext(fit_words.RETIRED).format(id=profile_id)
         problem = http_problem(409, words)
         problem.errors = [FieldProblem(field="id", message=words)]
         raise ProblemError(problem)
@@ -303,6 +304,6 @@ def summary(store: Store, profile_id: str, patient: EstimateRequest) -> FitAnswe
     try:
         return fitted(store, profile_id, req)
     except ProblemError as exc:
-        return fit_words.CHOICE_GONE.format(detail=exc.problem.detail)
+        return gettext(fit_words.CHOICE_GONE).format(detail=exc.problem.detail)
     except InputError as exc:
-        return fit_words.CHOICE_GONE.format(detail=exc.message)
+        return gettext(fit_words.CHOICE_GONE).format(detail=exc.message)

@@ -18,6 +18,7 @@ from pydantic import ValidationError
 
 from app.contract.fit import DEFAULT_CONTROL_RATE_HZ, DEFAULT_RISES_PER_HOUR, FitRequest
 from app.contract.words import model_schema, page_message
+from app.i18n import gettext
 from app.service.fit_words import FIELD_NOUNS, PROFILE_REFUSED
 from app.web import forms
 from app.web.form_fields import POSTURE_FIELDS, SEGMENT_FIELDS
@@ -98,20 +99,23 @@ def read(query: Mapping[str, str]) -> FitForm:
         schema = model_schema(FitRequest)
         for err in exc.errors(include_url=False, include_input=False):
             name = _OWN_PATHS.get(".".join(str(p) for p in err["loc"]), "rises")
-            form.refuse(name, page_message(err, schema, FIELD_NOUNS.get(name, FIELD_NOUNS["rises"])))
+            form.refuse(name, page_message(err, schema, gettext(FIELD_NOUNS.get(name, FIELD_NOUNS["rises"]))))
     return page
 
 
 def _own_values(form: forms.Form) -> dict[str, Any]:
     """Return the duty cycle and rate typed, as the fit request takes them; refusals in ``form.errors``."""
-    typed = {name: forms.page_number(form.values[name], FIELD_NOUNS[name], name, form.errors) for name in OWN}
+    typed = {
+        name: forms.page_number(form.values[name], gettext(FIELD_NOUNS[name]), name, form.errors)
+        for name in OWN
+    }
     duty = {
         key: value
         for key, value in (("rises_per_hour", typed["rises"]), ("standing_dwell_s", typed["stand"]))
         if value is not None
     }
     if typed["rises"] is None and "rises" not in form.errors:
-        form.refuse("rises", f"Enter {FIELD_NOUNS['rises']}.")
+        form.refuse("rises", gettext("Enter {noun}.").format(noun=gettext(FIELD_NOUNS["rises"])))
     out: dict[str, Any] = {"duty_cycle": duty}
     if typed["rate"] is not None:
         out["control_rate_hz"] = typed["rate"]
@@ -122,6 +126,6 @@ def refuse(form: forms.Form, exc: InputError) -> None:
     """Name the fit's refusal beside the field that filled it (the stored device's: at the top)."""
     for path in exc.fields:
         if path.startswith("device"):
-            form.refuse(PROFILE, PROFILE_REFUSED.format(message=exc.message))
+            form.refuse(PROFILE, gettext(PROFILE_REFUSED).format(message=exc.message))
         else:
             form.refuse(_OWN_PATHS.get(path) or form.field_of(path), exc.message)

@@ -23,6 +23,7 @@ from fastapi.responses import HTMLResponse
 
 from app.contract.problems import MEDIA_TYPE, FieldProblem, Problem, invalid
 from app.heavy import in_thread
+from app.i18n import gettext
 from app.service import fit
 from app.service.files import attachment
 from app.service.fit_words import CHECK_UNITS, CHECK_WORDS, ENTER_MASS, PACE_WORDS
@@ -95,7 +96,7 @@ async def fit_sheet(profile_id: str, request: Request) -> Response:
     context = _context(request, profile_id, typed, shown)
     if shown.answer is None:
         if not typed.form.submitted and shown.problem is None:
-            typed.form.refuse("mass", ENTER_MASS)
+            typed.form.refuse("mass", gettext(ENTER_MASS))
         return _page(request, "fit.html", context, _status(shown, typed.form.errors))
     return _page(request, "fit_sheet.html", context, 200)
 
@@ -111,6 +112,6 @@ async def fit_setpoints(profile_id: str, request: Request) -> Response:
     problem: Problem | None = shown.problem
     if problem is None:
         if not typed.form.submitted:
-            typed.form.refuse("mass", ENTER_MASS)
+            typed.form.refuse("mass", gettext(ENTER_MASS))
         problem = invalid([FieldProblem(field=k, message=v) for k, v in typed.form.errors.items()])
     return Response(problem.model_dump_json(), status_code=problem.status, media_type=MEDIA_TYPE)

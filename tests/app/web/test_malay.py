@@ -101,7 +101,6 @@ NOT_YET = {
     "calculator, with a stored device": "templates/_results.html, beside the fit's summary",
     "fit": "templates/fit.html and its results",
     "fit, empty": "templates/fit.html",
-    "fit, settings sheet": "templates/fit_sheet.html and templates/_fit_parts.html",
     "simulate, patient": "the simulation's charts (templates/_charts.html) and its verdict's reasons",
     "population": "templates/population.html",
     "sweep": "templates/sweep.html and the sweep charts",
