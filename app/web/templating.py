@@ -15,6 +15,7 @@ from jinja2.filters import do_format, do_round
 
 from app import i18n
 from app.language import PARAMETER
+from app.web import cautions
 from estimator import __version__
 from estimator.body.anthropometry import ANTHROPOMETRIC_TABLES
 from estimator.device import PART_REFERENCE
@@ -74,9 +75,18 @@ def plain_gettext(context: Any, message: str) -> str:
 
 TEMPLATES.env.filters["format"] = format_number
 TEMPLATES.env.filters["round"] = round_number
+
+
 # ``{{ label|t }}``: a sentence the code holds (a field's label, a choice's words), marked N_ there,
 # in the request's language; plain text, escaped as any value is (``_()`` is for the templates' own).
+@pass_context
+def caution_words(context: Any, sentence: str) -> str:
+    """Return an estimate's caution in the request's language (``{{ w|caution }}``, app.web.cautions)."""
+    return cautions.translated(sentence)
+
+
 TEMPLATES.env.filters["t"] = plain_gettext
+TEMPLATES.env.filters["caution"] = caution_words
 # ``_t("...")``: the templates' own sentence as plain text, escaped as a value is, where it is handed
 # to a macro as a value (a hint): "file's" then stays "file&#39;s" as it always was. `make messages`
 # extracts it as it does ``_``.

@@ -1,0 +1,104 @@
+"""An estimate's cautions in the page's language: the domain's English sentences, read back and translated.
+
+The cautions are made by the domain (:mod:`estimator.estimate.cautions`), which stays free of
+the web's gettext, and the JSON API gives them in English as they are. A page shows each in
+its own language: :func:`translated` finds which of :data:`CAUTIONS` the sentence is (each a
+template of the domain's words, its numbers and names as ``{placeholders}``), reads the values
+back out of it and fills the catalogue's translation of that template with them; a value that
+is itself a sentence of the catalogue (the table's population, the pace's sentence) is
+translated too. A sentence none of them matches (a caution added to the domain since) is
+shown as it is, in English: ``tests/app/web/test_cautions_words.py`` makes every caution the
+domain can give and fails on one left untranslated.
+"""
+
+from __future__ import annotations
+
+import re
+from functools import cache
+from typing import Final
+
+from app.i18n import N_, _
+
+#: The domain's cautions as templates of its own words (estimator/estimate/cautions.py), the
+#: nested sentences first, so that :func:`translated` reads them out of the others.
+CAUTIONS: Final = (
+    N_("It stays on the feet with a rise (phase 2) of {span}."),
+    N_("No pace of this motion keeps it on the feet: change the postures{other}."),
+    N_(
+        "Body-mass index {bmi} kg/m^2 is outside {low}-{high}: the anthropometric tables describe "
+        "typical builds; measure and override the segment masses if you can."
+    ),
+    N_(
+        "Uncertain for this patient: the segment table ({table}) was measured on {population}, "
+        "and this patient is {who}. Its segment masses, lengths and centres of mass may not fit, "
+        "so every torque here may be off. Measure the segments and enter them under Advanced if you can."
+    ),
+    N_(
+        "The closed-form equation is validated for heights {heights} m and phase durations "
+        "{durations} s; outside them rely on the inverse-dynamics values."
+    ),
+    N_(
+        "The closed-form equation differs from the inverse dynamics by {percent} for this request "
+        "(segment overrides or postures unlike the table's); use the inverse-dynamics values for sizing."
+    ),
+    N_(
+        "The segment masses given, with the table's other segments and feet, add up to more than the "
+        "body mass: check the overrides, or override the other segments too."
+    ),
+    N_(
+        "The seat-off hip flexion is less than the seated one: phase 1 leans the trunk backwards. "
+        "Check the postures."
+    ),
+    N_(
+        "This rise is too fast: the floor would have to pull the feet down. No patient can follow it; "
+        "lengthen phase 2."
+    ),
+    N_(
+        "Balance: in this motion the centre of pressure passes {where}, outside the feet. A "
+        "free-standing patient could not follow it and would need support (armrests, a frame or the "
+        "device itself). {pace} The torques are those of the motion as given."
+    ),
+    N_(
+        "Winter 2009 (Dempster) is one table measured on male cadavers; it ignores sex and may "
+        "misstate a woman's segments: prefer de_leva_1996."
+    ),
+    N_("Winter 2009 (Dempster) is one table measured on male cadavers; it ignores sex."),
+    # app/service/response.py's, for a cross-check that disagrees.
+    N_(
+        "The Pinocchio cross-check differs by {difference} N*m: do not use these numbers, and report "
+        "this request to the maintainers."
+    ),
+)
+#: The values that are words, not numbers, each a sentence of its own in the catalogue.
+PARTS: Final = (
+    N_("shorter than {height} m (a child, or a very short adult)"),
+    N_("with a body-mass index of {bmi} kg/m^2 (outside {low}-{high})"),
+    N_("{distance} cm behind the heel"),
+    N_("{distance} cm past the toes"),
+    N_("{fastest} s or longer"),
+    N_("{fastest}-{slowest} s"),
+    N_(" or the foot"),
+    N_(" or the balanced trajectory"),
+    N_("de Leva 1996 (sex-specific)"),
+    N_("Winter 2009 (Dempster, one male table)"),
+    N_("young adult athletes"),
+    N_("adults"),
+)
+
+
+@cache
+def _pattern(template: str) -> re.Pattern[str]:
+    """Return the regular expression that reads ``template``'s values back out of a sentence."""
+    parts = re.split(r"\{(\w+)\}", template)
+    regex = "".join(re.escape(p) if i % 2 == 0 else f"(?P<{p}>.*?)" for i, p in enumerate(parts))
+    return re.compile(regex, re.DOTALL)
+
+
+def translated(sentence: str) -> str:
+    """Return ``sentence``, a caution or a part of one, in the request's language (as it is if unknown)."""
+    for template in (*CAUTIONS, *PARTS):
+        found = _pattern(template).fullmatch(sentence)
+        if found is not None:
+            values = {name: translated(value) for name, value in found.groupdict().items()}
+            return _(template).format(**values)
+    return sentence
