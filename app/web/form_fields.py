@@ -72,6 +72,18 @@ REGISTRY_WORDS: Final = (
     N_("adults"),
     N_("Balanced: the trunk keeps the centre of mass over the feet (default)"),
     N_("All three joints together in joint space (to compare with joint-space studies)"),
+    N_("de Leva 1996, sex-specific"),
+    N_("Winter 2009 (Dempster), one male table"),
+    N_(
+        "balanced rise: minimum-jerk ankle and knee, the trunk keeping the centre of mass on a "
+        "minimum-jerk path over the feet"
+    ),
+    N_("all three joints minimum jerk in joint space"),
+    # The muscles a peak loads (the contract's peak_moment_direction).
+    N_("extensor"),
+    N_("flexor"),
+    N_("plantarflexor"),
+    N_("dorsiflexor"),
 )
 
 

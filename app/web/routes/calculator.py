@@ -23,6 +23,7 @@ from fastapi.responses import HTMLResponse
 from app.contract.estimate import EstimateRequest, EstimateResponse, Patient
 from app.contract.problems import MEDIA_TYPE, FieldProblem, invalid
 from app.heavy import in_thread
+from app.i18n import N_
 from app.service import fit
 from app.service.estimate import PageResult, page, profile_of, run, table_segments, to_domain
 from app.service.files import attachment, profile_csv
@@ -84,14 +85,14 @@ _BLANK_PLACEHOLDERS: Final = MappingProxyType(_table_values(Patient.model_valida
 
 #: The changes the "if the patient were different" table shows: key, label, step in the key's unit.
 WHAT_IF: Final = (
-    ("body_mass", "+10 kg body mass", 10.0),
-    ("height", "+5 cm height", 0.05),
-    ("shank.mass_kg", "+1 kg per shank", 1.0),
-    ("shank.length_m", "+1 cm shank length", 0.01),
-    ("thigh.mass_kg", "+1 kg per thigh", 1.0),
-    ("thigh.length_m", "+1 cm thigh length", 0.01),
-    ("hat.mass_kg", "+5 kg trunk", 5.0),
-    ("hat.com_from_hip_m", "trunk centre of mass 1 cm higher", 0.01),
+    ("body_mass", N_("+10 kg body mass"), 10.0),
+    ("height", N_("+5 cm height"), 0.05),
+    ("shank.mass_kg", N_("+1 kg per shank"), 1.0),
+    ("shank.length_m", N_("+1 cm shank length"), 0.01),
+    ("thigh.mass_kg", N_("+1 kg per thigh"), 1.0),
+    ("thigh.length_m", N_("+1 cm thigh length"), 0.01),
+    ("hat.mass_kg", N_("+5 kg trunk"), 5.0),
+    ("hat.com_from_hip_m", N_("trunk centre of mass 1 cm higher"), 0.01),
 )
 
 
