@@ -9,7 +9,8 @@ pages' own words ("torque", "patient", "device", "knee") that a half-translated 
 keep. Words Malay shares with English ("unit", "motor", "gear", "model", "set") are left out,
 as are units and symbols (N·m, rpm, kg, m, s, "in" for inches), numbers, the product's name,
 names and citations (de Leva 1996, J Biomech) are not in it, and text marked ``lang="en"``
-(the switch's "English") is English on purpose, as are a file's column names (``knee_flexion_deg``)
+(the switch's "English") is English on purpose, as is code (the closed-form equation the API
+gives, shown as it is in ``<code>``) and a file's column names (``knee_flexion_deg``)
 and a literal quoted as it is typed (a CSV header such as "Peak torque (Nm)"). The list is a
 heuristic, not a dictionary: it catches a sentence left in English, since a sentence has a
 function word, and may miss a lone label; the catalogue test (tests/app/test_catalogue.py)
@@ -32,6 +33,8 @@ from fastapi.testclient import TestClient
 from app.main import create_app
 from app.settings import Settings
 from tests.app.fit_profile import KNEE_HIP
+from tests.app.web.motor_form import MOTOR_FORM
+from tests.app.web.test_sizing_pages import _recording_csv
 
 LOOPBACK = ("127.0.0.1", 50000)
 #: The fit's test profile, its names and notes (typed by whoever set it up) in Malay.
@@ -93,24 +96,29 @@ PAGES = {
     "fit, empty": "/devices/{id}/fit",
     "fit, settings sheet": f"/devices/{{id}}/fit/sheet?{QUERY}",
     "population": "/population",
+    "population, results": "/population?mass_min=50&mass_max=90&height_min=150&height_max=190&pace=typical",
     "sweep": f"/sweep?{QUERY}",
 }
-#: The pages not translated yet (issue 28: another change is rewriting them), each with why.
+#: The pages and states not translated yet, each with what is left in English and where it comes from.
+#: The pages a form posts, each with what it sends: the motor check and a recorded rise, answered
+#: and refused (the recording here is the modelled rise of the default man, as the sizing tests').
+POSTED = {
+    "motor check, results": (f"/motors?{QUERY}", MOTOR_FORM, None),
+    "motor check, no motor": (f"/motors?{QUERY}", {"rises": "20", "stand": "30"}, None),
+    "recorded rise, results": (f"/recorded?{QUERY}", {"cutoff": "4"}, "."),
+    "recorded rise, refused file": (f"/recorded?{QUERY}", {"cutoff": "4"}, ","),
+}
 NOT_YET = {
-    "calculator, results": "templates/_results.html and the cautions of estimator/estimate/cautions.py",
-    "calculator, with a stored device": "templates/_results.html, beside the fit's summary",
-    "fit": "templates/fit.html and its results",
-    "fit, empty": "templates/fit.html",
-    "simulate, patient": "the simulation's charts (templates/_charts.html) and its verdict's reasons",
-    "population": "templates/population.html",
-    "sweep": "templates/sweep.html and the sweep charts",
+    "recorded rise, results": "the recorded rise's own cautions (estimator/recorded/analysis.py)",
+    "recorded rise, refused file": "the recording's refusals: the domain's InputError sentences (estimator/)",
+    "population, results": "the method's sentence (app/service/sizing.py), which the API gives in English",
 }
 
 
 def english_left(html: str) -> list[str]:
     """Return each text of ``html`` a person reads that holds a word of :data:`ENGLISH`."""
     soup = BeautifulSoup(html, "html.parser")
-    for hidden in soup.select("script, style, [lang=en]"):
+    for hidden in soup.select("script, style, code, [lang=en]"):
         hidden.decompose()
     texts = [
         str(s) for s in soup.find_all(string=True) if s.parent is not None and s.parent.name != "[document]"
@@ -153,6 +161,15 @@ def test_the_page_in_malay_has_no_english_left(client: TestClient, name: str) ->
     r = client.get(PAGES[name].replace("{id}", client.profile_id))  # type: ignore[attr-defined]
     assert r.status_code in (200, 422), r.text[:300]
     assert 'lang="ms"' in r.text[:200]
+    assert english_left(r.text) == []
+
+
+@pytest.mark.parametrize("name", [_param(name) for name in POSTED])
+def test_the_posted_page_in_malay_has_no_english_left(client: TestClient, name: str) -> None:
+    path, data, decimal = POSTED[name]
+    files = None if decimal is None else {"file": ("rise.csv", _recording_csv(",", decimal), "text/csv")}
+    r = client.post(path, data=data, files=files)
+    assert r.status_code in (200, 422), r.text[:300]
     assert english_left(r.text) == []
 
 
