@@ -1,4 +1,4 @@
-"""An estimate's cautions in the page's language: the domain's English sentences, read back and translated.
+"""The domain's sentences in the page's language: cautions and a population's method, read back.
 
 The cautions are made by the domain (:mod:`estimator.estimate.cautions`), which stays free of
 the web's gettext, and the JSON API gives them in English as they are. A page shows each in
@@ -63,6 +63,31 @@ CAUTIONS: Final = (
         "misstate a woman's segments: prefer de_leva_1996."
     ),
     N_("Winter 2009 (Dempster) is one table measured on male cadavers; it ignores sex."),
+    # A recorded rise's (estimator/recorded/analysis.py, several.py).
+    N_("Recorded motion ({cut}); seat-off at {time} s (the file's time), {how}."),
+    N_("Recorded motion ({cut}); no chair: the whole recording is the rise."),
+    N_(
+        "Recorded motion ({cut}); {n} rises found, seat-off at {times} s (the file's time), {how}. The "
+        "sit-downs between them are left out; each joint reports and is rated from its largest peak of "
+        "any rise, and the postures and profile shown are rise {k}'s, the largest knee moment."
+    ),
+    N_(
+        "No force plates: the ankle's moment carries the whole body's momentum through differentiated "
+        "angles and is unreliable; upload the plates (forces) for a lab-grade ankle."
+    ),
+    N_(
+        "The file {end}s in motion (at {time} s): had the patient stood still {side} it, the peaks would "
+        "differ by {by}; a filter can only guess what a file does not hold. Record half a second more "
+        "{side} the rise and give {field} for the part to analyse."
+    ),
+    # The population's method (estimator/sizing/population.py), shown as "How it was found".
+    N_("{mass}; {height}; every sex and pace given is evaluated"),
+    N_(
+        "every grid patient ({masses} masses x {heights} heights per sex, every pace given) computed "
+        "with the device worn: its fixed mass breaks the scaling law (moments are not proportional to "
+        "body mass, and the postures move with it), so the worst grid patient is reported; exact on the "
+        "grid, with no proof that a corner governs between its points"
+    ),
     # app/service/response.py's, for a cross-check that disagrees.
     N_(
         "The Pinocchio cross-check differs by {difference} N*m: do not use these numbers, and report "
@@ -79,6 +104,25 @@ PARTS: Final = (
     N_("{fastest}-{slowest} s"),
     N_(" or the foot"),
     N_(" or the balanced trajectory"),
+    N_("no filter"),
+    N_("a {hz} Hz zero-lag low-pass filter"),
+    N_("detected at the onset of knee extension"),
+    N_("as given"),
+    N_("each detected at the onset of knee extension"),
+    N_("rise {n}'s as given, the others detected at the onset of knee extension"),
+    N_("start"),
+    N_("end"),
+    N_("before"),
+    N_("after"),
+    N_("moments are linear in body mass, so the largest mass governs"),
+    N_(
+        "the peak grows with height at each of {heights} grid heights per sex and pace, so the tallest "
+        "patient governs (scaling law M g H F(H / (g T^2)) with F non-decreasing)"
+    ),
+    N_(
+        "the peak does not grow with height everywhere, so the worst of {heights} grid heights per sex "
+        "and pace is reported (grid search)"
+    ),
     N_("de Leva 1996 (sex-specific)"),
     N_("Winter 2009 (Dempster, one male table)"),
     N_("young adult athletes"),
@@ -88,9 +132,19 @@ PARTS: Final = (
 
 @cache
 def _pattern(template: str) -> re.Pattern[str]:
-    """Return the regular expression that reads ``template``'s values back out of a sentence."""
+    """Return the regular expression that reads ``template``'s values back out of a sentence.
+
+    A placeholder met again must read the same value as the first time (``{side}`` twice).
+    """
     parts = re.split(r"\{(\w+)\}", template)
-    regex = "".join(re.escape(p) if i % 2 == 0 else f"(?P<{p}>.*?)" for i, p in enumerate(parts))
+    seen: set[str] = set()
+    regex = ""
+    for i, part in enumerate(parts):
+        if i % 2 == 0:
+            regex += re.escape(part)
+        else:
+            regex += f"(?P={part})" if part in seen else f"(?P<{part}>.*?)"
+            seen.add(part)
     return re.compile(regex, re.DOTALL)
 
 

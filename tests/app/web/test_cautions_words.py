@@ -11,6 +11,7 @@ from estimator.body.anthropometry import ANTHROPOMETRIC_TABLES
 from estimator.estimate import cautions
 from estimator.estimate.compute import estimate
 from estimator.estimate.inputs import EstimateInput, SegmentValues
+from estimator.recorded.edges import cut_caution
 
 
 def _balance(**fields: Any) -> Any:
@@ -52,6 +53,8 @@ def _every_caution() -> list[str]:
     out += estimate(
         EstimateInput(body_mass_kg=75.0, height_m=1.75, sex="male", seat_off_hip_flexion_deg=40)
     ).warnings
+    motion = cast(Any, SimpleNamespace(recorded_s=(0.0, 3.2)))
+    out += [cut_caution(end, {"knee": 0.12}, motion) for end in ("start", "end")]
     return out
 
 
