@@ -23,6 +23,7 @@ from app.contract.sizing import (
 )
 from app.contract.words import model_schema, page_message
 from app.heavy import turn
+from app.i18n import N_, gettext
 from app.service.sizing import population, population_rating, sweep
 from app.web import forms, sizing_charts, slips
 from app.web.answer import of_population
@@ -42,13 +43,15 @@ SWEEP_SPANS: Final = {"body_mass_kg": (0.6, 1.4), "height_m": (0.85, 1.15)}
 POPULATION_DEFAULTS: Final = {"mass_min": "40", "mass_max": "140", "height_min": "150", "height_max": "200"}
 #: How messages name the population form's fields.
 POPULATION_NOUNS: Final = {
-    "mass_min": "the lightest body mass",
-    "mass_max": "the heaviest body mass",
-    "height_min": "the shortest height",
-    "height_max": "the tallest height",
-    "assist": "the assist level",
-    "sf": "the safety factor",
-    **{f"cap_{j}": f"the {j}'s rated peak torque" for j in JOINTS},
+    "mass_min": N_("the lightest body mass"),
+    "mass_max": N_("the heaviest body mass"),
+    "height_min": N_("the shortest height"),
+    "height_max": N_("the tallest height"),
+    "assist": N_("the assist level"),
+    "sf": N_("the safety factor"),
+    "cap_ankle": N_("the ankle's rated peak torque"),
+    "cap_knee": N_("the knee's rated peak torque"),
+    "cap_hip": N_("the hip's rated peak torque"),
 }
 #: Population fields shown in another unit than the contract's: (contract unit per page unit, unit).
 POPULATION_UNITS: Final = {
@@ -112,7 +115,7 @@ def _population_request(
     """
 
     def number(name: str, scale: float = 1.0) -> float | None:
-        x = forms.page_number(str(values.get(name, "")), POPULATION_NOUNS[name], name, errors)
+        x = forms.page_number(str(values.get(name, "")), gettext(POPULATION_NOUNS[name]), name, errors)
         return None if x is None else x * scale
 
     body: dict[str, Any] = {
@@ -131,9 +134,9 @@ def _population_request(
         if x is not None:
             body["rating"][key] = x
     if not values["sexes"]:
-        errors["sex"] = "Tick at least one sex: the device must serve someone."
+        errors["sex"] = gettext("Tick at least one sex: the device must serve someone.")
     if not values["paces"]:
-        errors["pace"] = "Tick at least one pace: the slowest and the fastest your patients use."
+        errors["pace"] = gettext("Tick at least one pace: the slowest and the fastest your patients use.")
     capacity = {j: number(f"cap_{j}") for j in JOINTS}
     if any(v is not None for v in capacity.values()):
         body["coverage"] = {j: v for j, v in capacity.items() if v is not None}
@@ -152,13 +155,17 @@ def _population_request(
             name = _population_field(tuple(str(p) for p in err["loc"]))
             if name.startswith("height") and err["type"] == "value_error":  # the range's own check, in m
                 low, high = (f"{100 * x:g}" for x in HEIGHT_LIMITS_M)
-                message = f"Enter heights from {low} to {high} cm, the shortest first."
+                message = gettext("Enter heights from {low} to {high} cm, the shortest first.").format(
+                    low=low, high=high
+                )
             elif name.startswith("mass") and err["type"] == "value_error":
                 low, high = (f"{x:g}" for x in MASS_LIMITS_KG)
-                message = f"Enter body masses from {low} to {high} kg, the lightest first."
+                message = gettext("Enter body masses from {low} to {high} kg, the lightest first.").format(
+                    low=low, high=high
+                )
             else:
                 scale, unit = POPULATION_UNITS.get(name, (1.0, None))
-                message = page_message(err, schema, POPULATION_NOUNS[name], scale, unit)
+                message = page_message(err, schema, gettext(POPULATION_NOUNS[name]), scale, unit)
             errors.setdefault(name, message)
         return None
 
@@ -166,7 +173,7 @@ def _population_request(
 def _questions(values: dict[str, Any], body: dict[str, Any]) -> list[slips.Question]:
     """Return the questions the page asks before it computes: an assist or a height in another unit."""
     assist = body["rating"].get("assist_fraction")
-    noun = POPULATION_NOUNS["assist"]
+    noun = gettext(POPULATION_NOUNS["assist"])
     asked = [None if assist is None else slips.percent("assist", noun, 100 * assist, values, lambda x: x > 0)]
     for end in ("min", "max"):
         height = body["height_m"][end]

@@ -96,7 +96,8 @@ PAGES = {
     "fit, empty": "/devices/{id}/fit",
     "fit, settings sheet": f"/devices/{{id}}/fit/sheet?{QUERY}",
     "population": "/population",
-    "population, results": "/population?mass_min=50&mass_max=90&height_min=150&height_max=190&pace=typical",
+    "population, results": "/population?mass_min=50&mass_max=90&sex=female&pace=typical&cap_knee=100",
+    "population, refusals": "/population?mass_min=90&mass_max=50&assist=0.3",
     "sweep": f"/sweep?{QUERY}",
 }
 #: The pages and states not translated yet, each with what is left in English and where it comes from.
@@ -109,9 +110,7 @@ POSTED = {
     "recorded rise, refused file": (f"/recorded?{QUERY}", {"cutoff": "4"}, ","),
 }
 NOT_YET = {
-    "recorded rise, results": "the recorded rise's own cautions (estimator/recorded/analysis.py)",
     "recorded rise, refused file": "the recording's refusals: the domain's InputError sentences (estimator/)",
-    "population, results": "the method's sentence (app/service/sizing.py), which the API gives in English",
 }
 
 
