@@ -16,7 +16,8 @@ Malay one shows in English rather than not at all.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+import re
+from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
 from contextvars import ContextVar
 from functools import cache
@@ -93,6 +94,41 @@ def pgettext(context: str, message: str) -> str:
 def npgettext(context: str, singular: str, plural: str, n: int) -> str:
     """Return :func:`ngettext`'s answer, as meant in ``context``."""
     return translations(current()).npgettext(context, singular, plural, n)
+
+
+@cache
+def _pattern(template: str) -> re.Pattern[str]:
+    """Return the regular expression that reads ``template``'s values back out of a sentence.
+
+    A placeholder met again must read the same value as the first time (``{side}`` twice).
+    """
+    parts = re.split(r"\{(\w+)\}", template)
+    seen: set[str] = set()
+    regex = ""
+    for i, part in enumerate(parts):
+        if i % 2 == 0:
+            regex += re.escape(part)
+        else:
+            regex += f"(?P={part})" if part in seen else f"(?P<{part}>.*?)"
+            seen.add(part)
+    return re.compile(regex, re.DOTALL)
+
+
+def read_back(sentence: str, templates: Iterable[str]) -> str:
+    """Return an English ``sentence`` the domain made, in the current language, as it is if unknown.
+
+    The domain (``estimator/``) words its sentences in English and stays free of gettext. Each
+    of ``templates`` is one of its sentences with the values as ``{placeholders}``: the first
+    that matches is filled, translated, with the values read back out of ``sentence``; a value
+    that is itself one of ``templates`` (a part of a sentence) is translated too.
+    """
+    templates = tuple(templates)
+    for template in templates:
+        found = _pattern(template).fullmatch(sentence)
+        if found is not None:
+            values = {name: read_back(value, templates) for name, value in found.groupdict().items()}
+            return gettext(template).format(**values)
+    return sentence
 
 
 def N_(message: str) -> str:  # noqa: N802 (gettext's own name for the marker)

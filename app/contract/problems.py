@@ -12,6 +12,7 @@ from typing import Any, Final, TypeVar
 
 from pydantic import BaseModel, Field, ValidationError
 
+from app.contract import refusals
 from app.contract.words import KEY, message, model_schema, not_json
 from app.i18n import N_, _
 from estimator.errors import InputError
@@ -123,7 +124,8 @@ def invalid(errors: list[FieldProblem], status: int = 422) -> Problem:
 
 def from_input_error(exc: InputError) -> Problem:
     """Return the problem for a well-formed but physically impossible request."""
-    return invalid([FieldProblem(field=field, message=exc.message) for field in exc.fields])
+    words = refusals.translated(exc.message)  # the domain's English, in the request's language
+    return invalid([FieldProblem(field=field, message=words) for field in exc.fields])
 
 
 def from_engine_unavailable(exc: EngineUnavailableError) -> Problem:

@@ -13,11 +13,9 @@ domain can give and fails on one left untranslated.
 
 from __future__ import annotations
 
-import re
-from functools import cache
 from typing import Final
 
-from app.i18n import N_, _
+from app.i18n import N_, read_back
 
 #: The domain's cautions as templates of its own words (estimator/estimate/cautions.py), the
 #: nested sentences first, so that :func:`translated` reads them out of the others.
@@ -130,29 +128,6 @@ PARTS: Final = (
 )
 
 
-@cache
-def _pattern(template: str) -> re.Pattern[str]:
-    """Return the regular expression that reads ``template``'s values back out of a sentence.
-
-    A placeholder met again must read the same value as the first time (``{side}`` twice).
-    """
-    parts = re.split(r"\{(\w+)\}", template)
-    seen: set[str] = set()
-    regex = ""
-    for i, part in enumerate(parts):
-        if i % 2 == 0:
-            regex += re.escape(part)
-        else:
-            regex += f"(?P={part})" if part in seen else f"(?P<{part}>.*?)"
-            seen.add(part)
-    return re.compile(regex, re.DOTALL)
-
-
 def translated(sentence: str) -> str:
     """Return ``sentence``, a caution or a part of one, in the request's language (as it is if unknown)."""
-    for template in (*CAUTIONS, *PARTS):
-        found = _pattern(template).fullmatch(sentence)
-        if found is not None:
-            values = {name: translated(value) for name, value in found.groupdict().items()}
-            return _(template).format(**values)
-    return sentence
+    return read_back(sentence, (*CAUTIONS, *PARTS))

@@ -16,6 +16,7 @@ from typing import Any, Final
 
 from pydantic import ValidationError
 
+from app.contract import refusals
 from app.contract.fit import DEFAULT_CONTROL_RATE_HZ, DEFAULT_RISES_PER_HOUR, FitRequest
 from app.contract.words import model_schema, page_message
 from app.i18n import gettext
@@ -126,6 +127,6 @@ def refuse(form: forms.Form, exc: InputError) -> None:
     """Name the fit's refusal beside the field that filled it (the stored device's: at the top)."""
     for path in exc.fields:
         if path.startswith("device"):
-            form.refuse(PROFILE, gettext(PROFILE_REFUSED).format(message=exc.message))
+            form.refuse(PROFILE, gettext(PROFILE_REFUSED).format(message=refusals.translated(exc.message)))
         else:
-            form.refuse(_OWN_PATHS.get(path) or form.field_of(path), exc.message)
+            form.refuse(_OWN_PATHS.get(path) or form.field_of(path), refusals.translated(exc.message))

@@ -20,6 +20,7 @@ from typing import Any, Final
 from fastapi import APIRouter, Request, Response
 from fastapi.responses import HTMLResponse
 
+from app.contract import refusals
 from app.contract.estimate import EstimateRequest, EstimateResponse, Patient
 from app.contract.problems import MEDIA_TYPE, FieldProblem, invalid
 from app.heavy import in_thread
@@ -58,7 +59,7 @@ def _solve(form: forms.Form) -> tuple[EstimateRequest | None, PageResult | None]
             name = form.field_of(exc.field)
             if name in form.errors:
                 break
-            form.refuse(name, exc.message)
+            form.refuse(name, refusals.translated(exc.message))
             request = forms.accepted_request(form)
         else:
             return (request, None) if form.errors else (request, result)
@@ -206,7 +207,7 @@ def _download(request: Request) -> EstimateResponse | Response:
                 estimate_request.model_copy(update={"include_profile": True, "include_simpler_models": True})
             )
         except InputError as exc:
-            form.errors[form.field_of(exc.field)] = exc.message
+            form.errors[form.field_of(exc.field)] = refusals.translated(exc.message)
     problem = invalid([FieldProblem(field=k, message=v) for k, v in form.errors.items()])
     return Response(problem.model_dump_json(), status_code=problem.status, media_type=MEDIA_TYPE)
 

@@ -16,6 +16,7 @@ from fastapi import APIRouter, Request, Response
 from fastapi.responses import HTMLResponse
 from pydantic import ValidationError
 
+from app.contract import refusals
 from app.contract.estimate import EstimateRequest
 from app.contract.problems import FieldProblem
 from app.contract.sizing import DutyCycleIn, MotorCheckRequest, MotorCheckResponse, MotorIn
@@ -165,7 +166,7 @@ class MotorsForm:
         try:
             return motor_check(MotorCheckRequest(request=estimate_request, duty_cycle=duty, motors=motors))
         except InputError as exc:
-            errors["rises"] = exc.message
+            errors["rises"] = refusals.translated(exc.message)
             return None
 
 

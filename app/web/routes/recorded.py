@@ -16,6 +16,7 @@ from fastapi import APIRouter, Request, Response
 from fastapi.concurrency import run_in_threadpool
 from fastapi.responses import HTMLResponse
 
+from app.contract import refusals
 from app.contract.estimate import EstimateRequest, ProfileOut
 from app.contract.joints import ANGLE
 from app.heavy import turn
@@ -144,7 +145,11 @@ class RecordedForm:
         except InputError as exc:
             part = "forces" if exc.field.startswith("forces") else "file"
             where = PAGE_FIELDS.get(exc.field, part)
-            self.errors[where] = f"{exc.field}: {exc.message}" if where in ("file", "forces") else exc.message
+            self.errors[where] = (
+                f"{exc.field}: {refusals.translated(exc.message)}"
+                if where in ("file", "forces")
+                else refusals.translated(exc.message)
+            )
             return {}
         rec, mod = profile_of(result.response), profile_of(modelled)
         return {

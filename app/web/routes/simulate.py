@@ -16,6 +16,7 @@ from fastapi import APIRouter, Request, Response
 from fastapi.responses import HTMLResponse
 from pydantic import ValidationError
 
+from app.contract import refusals
 from app.contract.simulate import MotorsIn, SimulateRequest
 from app.contract.words import model_schema, page_message
 from app.heavy import HeavyTurn
@@ -123,7 +124,7 @@ def simulate_page(request: Request) -> Response:
         context["answer"] = answer.of_rise(rise)
     except InputError as exc:
         rated = None
-        errors["patient"] = exc.message
+        errors["patient"] = refusals.translated(exc.message)
     for joint in JOINTS:
         motor = getattr(rated, joint) if rated is not None else None
         for suffix, key, _, _ in motor_fields.MOTOR_FIELDS:
@@ -138,7 +139,7 @@ def simulate_page(request: Request) -> Response:
             response, _ = run_simulation(simulation)
         except InputError as exc:
             field = exc.field.replace("motors.", "").replace(".", "_")
-            errors[field + "_peak" if field in JOINTS else "rate"] = exc.message
+            errors[field + "_peak" if field in JOINTS else "rate"] = refusals.translated(exc.message)
         else:
             context.update(
                 result=response,

@@ -13,6 +13,7 @@ from fastapi.concurrency import run_in_threadpool
 from fastapi.responses import HTMLResponse
 from pydantic import ValidationError
 
+from app.contract import refusals
 from app.contract.estimate import HEIGHT_LIMITS_M, MASS_LIMITS_KG, EstimateRequest
 from app.contract.sizing import (
     SWEEP_LIMITS,
@@ -249,7 +250,7 @@ async def population_page(request: Request) -> Response:
                     answer = await run_in_threadpool(population, req)
             except InputError as exc:  # a device these patients cannot wear
                 name = worn.field_of(exc.field) if exc.field.startswith("device") else "mass_min"
-                errors[name] = exc.message
+                errors[name] = refusals.translated(exc.message)
             else:
                 context.update(
                     result=answer,

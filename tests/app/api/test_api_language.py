@@ -81,3 +81,15 @@ def test_without_accept_language_or_with_another_the_api_speaks_english() -> Non
     browser = TestClient(app, cookies={"lang": "ms"})
     r = browser.post("/api/v1/estimate?lang=ms", json=body)
     assert r.json()["detail"].startswith("Fix these fields")
+
+
+def test_a_physically_impossible_request_is_refused_in_malay_naming_the_same_field() -> None:
+    body = {"patient": PATIENT, "segments": {"foot": {"heel_m": 0.3, "toe_m": 0.2}}}
+    english, malay = _problem(body, "en"), _problem(body, "ms")
+    assert english["errors"][0]["message"] == (
+        "the heel (0.300 m from the ankle, x forward) must lie behind the toe (0.200 m)"
+    )
+    assert malay["errors"][0]["message"] == (
+        "tumit (0.300 m dari buku lali, x ke hadapan) mesti terletak di belakang jari kaki (0.200 m)"
+    )
+    assert [e["field"] for e in malay["errors"]] == [e["field"] for e in english["errors"]]
