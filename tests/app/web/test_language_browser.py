@@ -24,7 +24,9 @@ def test_the_switch_keeps_malay_through_the_calculator_and_the_tools(page: Any, 
     page.wait_for_selector("#results")
     assert page.get_attribute("html", "lang") == "ms"
     assert page.inner_text("#results-title") == "Kadaran motor bagi pesakit ini"
-    assert english_left(page.content()) == []
+    # The stored devices other tests made are offered by their names, typed by whoever set them up.
+    names = page.eval_on_selector_all("#profile option[value]:not([value=''])", "os => os.map(o => o.text)")
+    assert [text for text in english_left(page.content()) if text not in names] == []
     assert chromium.serious(page) == []
     page.click("header nav a[href='/motors']")  # the cookie keeps the choice: the link is the path alone
     page.wait_for_selector("#motors")
