@@ -257,6 +257,8 @@ COMPOSED: Final = (
     N_("foot"),
     N_("Exoskeleton"),
     N_("Prosthesis"),
+    N_("exoskeleton"),
+    N_("prosthesis"),
     N_("the height in feet"),
     N_("the height's inches"),
     N_("the shank part's mass"),

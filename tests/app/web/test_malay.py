@@ -77,6 +77,8 @@ PAGES = {
     "calculator, refusals and questions": "/?mass=7x&height=17&height_unit=m&sex=&assist=0.3&gear=0",
     "calculator, heights": "/?mass=75&height_unit=ftin&sex=male",
     "calculator, results": f"/?{QUERY}",
+    "calculator, with a device": f"/?{QUERY}&device=exoskeleton&dev_thigh_mass=2&dev_hat_mass=3",
+    "calculator, with a prosthesis": f"/?{QUERY}&device=prosthesis&side=left&replaces=foot&dev_foot_mass=1.2",
     "calculator, impossible foot": f"/?{QUERY}&foot_heel=0.3&foot_toe=0.2",
     "calculator, cautions": "/?mass=140&height=175&height_unit=cm&sex=female&table=winter_2009&t1=0.1",
     "motor check, empty": "/motors",
