@@ -14,6 +14,7 @@ from fastapi.concurrency import run_in_threadpool
 from fastapi.responses import HTMLResponse
 from pydantic import ValidationError
 
+from app.contract import refusals
 from app.contract.estimate import HEIGHT_LIMITS_M, EstimateRequest
 from app.contract.sizing import (
     SWEEP_LIMITS,
@@ -24,6 +25,7 @@ from app.contract.sizing import (
 )
 from app.contract.words import model_schema, page_message
 from app.heavy import turn
+from app.i18n import N_, gettext
 from app.service.sizing import population, population_rating, sweep
 from app.web import forms, sizing_charts, slips, units
 from app.web.answer import of_population
@@ -45,26 +47,27 @@ POPULATION_DEFAULTS: Final = {"mass_min": "40", "mass_max": "140", "height_min":
 POPULATION_FEET: Final = tuple(f"height_{end}_{part}" for end in ("min", "max") for part in ("ft", "in"))
 #: How messages name the population form's fields.
 POPULATION_NOUNS: Final = {
-    "mass_min": "the lightest body mass",
-    "mass_max": "the heaviest body mass",
-    "height_min": "the shortest height",
-    "height_max": "the tallest height",
-    **{
-        f"height_{end}_{part}": f"the {size} height's {unit}"
-        for end, size in (("min", "shortest"), ("max", "tallest"))
-        for part, unit in (("ft", "feet"), ("in", "inches"))
-    },
-    "assist": "the assist level",
-    "sf": "the safety factor",
-    **{f"cap_{j}": f"the {j}'s rated peak torque" for j in JOINTS},
+    "mass_min": N_("the lightest body mass"),
+    "mass_max": N_("the heaviest body mass"),
+    "height_min": N_("the shortest height"),
+    "height_max": N_("the tallest height"),
+    "height_min_ft": N_("the shortest height's feet"),
+    "height_min_in": N_("the shortest height's inches"),
+    "height_max_ft": N_("the tallest height's feet"),
+    "height_max_in": N_("the tallest height's inches"),
+    "assist": N_("the assist level"),
+    "sf": N_("the safety factor"),
+    "cap_ankle": N_("the ankle's rated peak torque"),
+    "cap_knee": N_("the knee's rated peak torque"),
+    "cap_hip": N_("the hip's rated peak torque"),
 }
 #: Population fields shown in another unit than the contract's: (contract unit per page unit, unit).
 #: The ranges' units are the technician's choice (:func:`app.web.forms.display_unit`).
 POPULATION_UNITS: Final = {"assist": (0.01, "%"), **{f"cap_{j}": (1.0, "N·m") for j in JOINTS}}
-#: Each range's kind, its contract field and its words, lowest end first.
+#: Each range's kind, its contract field and its refusal when out of the limits or reversed.
 RANGES: Final = {
-    "mass": ("body_mass_kg", "body masses", "lightest"),
-    "height": ("height_m", "heights", "shortest"),
+    "mass": ("body_mass_kg", N_("Enter body masses from {low} to {high} {unit}, the lightest first.")),
+    "height": ("height_m", N_("Enter heights from {low} to {high} {unit}, the shortest first.")),
 }
 
 
@@ -121,7 +124,7 @@ def _population_request(
     """
 
     def number(name: str, scale: float = 1.0) -> float | None:
-        x = forms.page_number(str(values.get(name, "")), POPULATION_NOUNS[name], name, errors)
+        x = forms.page_number(str(values.get(name, "")), gettext(POPULATION_NOUNS[name]), name, errors)
         return None if x is None else x * scale
 
     mass = {end: number(f"mass_{end}") for end in ("min", "max")}
@@ -143,9 +146,9 @@ def _population_request(
         if x is not None:
             body["rating"][key] = x
     if not values["sexes"]:
-        errors["sex"] = "Tick at least one sex: the device must serve someone."
+        errors["sex"] = gettext("Tick at least one sex: the device must serve someone.")
     if not values["paces"]:
-        errors["pace"] = "Tick at least one pace: the slowest and the fastest your patients use."
+        errors["pace"] = gettext("Tick at least one pace: the slowest and the fastest your patients use.")
     capacity = {j: number(f"cap_{j}") for j in JOINTS}
     if any(v is not None for v in capacity.values()):
         body["coverage"] = {j: v for j, v in capacity.items() if v is not None}
@@ -181,7 +184,8 @@ def _height(
         if f"{name}_ft" in errors or f"{name}_in" in errors:
             return None
         if feet is None and inches is None:
-            errors[f"{name}_ft"] = f"Enter {POPULATION_NOUNS[name]} (feet and inches)."
+            noun = gettext(POPULATION_NOUNS[name])
+            errors[f"{name}_ft"] = gettext("Enter {noun} (feet and inches).").format(noun=noun)
             return None
         return units.feet_and_inches(feet, inches)
     value = number(name)
@@ -195,7 +199,7 @@ def _height(
 def _assist_question(values: dict[str, Any], body: dict[str, Any]) -> slips.Question | None:
     """Return the question the page asks before it computes of an assist typed as a fraction, if any."""
     assist = body["rating"].get("assist_fraction")
-    noun = POPULATION_NOUNS["assist"]
+    noun = gettext(POPULATION_NOUNS["assist"])
     return None if assist is None else slips.percent("assist", noun, 100 * assist, values, lambda x: x > 0)
 
 
@@ -206,17 +210,20 @@ def _population_refusal(err: Any, values: dict[str, Any], body: dict[str, Any]) 
     kind = name.split("_")[0]
     if kind not in RANGES:
         scale, unit = POPULATION_UNITS.get(name, (1.0, None))
-        return name, page_message(err, model_schema(PopulationRequest), POPULATION_NOUNS[name], scale, unit)
-    key, plural, lowest = RANGES[kind]
+        noun = gettext(POPULATION_NOUNS[name])
+        return name, page_message(err, model_schema(PopulationRequest), noun, scale, unit)
+    key, refusal = RANGES[kind]
     scale, unit = forms.display_unit(kind, values)
     if err["type"] == "value_error":  # the range's own check: within the limits, lowest first
         lo, hi = SWEEP_LIMITS[key]
         ends = body[key]
         name = f"{kind}_{'max' if lo <= ends['min'] <= hi and not lo <= ends['max'] <= hi else 'min'}"
         low, high = (forms.plain(x / scale) for x in (lo, hi))
-        message = f"Enter {plural} from {low} to {high} {unit}, the {lowest} first."
+        message = gettext(refusal).format(low=low, high=high, unit=unit)
     else:
-        message = page_message(err, model_schema(PopulationRequest), POPULATION_NOUNS[name], scale, unit)
+        message = page_message(
+            err, model_schema(PopulationRequest), gettext(POPULATION_NOUNS[name]), scale, unit
+        )
     return (f"{name}_ft" if kind == "height" and values["height_unit"] == "ftin" else name), message
 
 
@@ -288,7 +295,7 @@ async def population_page(request: Request) -> Response:
                     answer = await run_in_threadpool(population, req)
             except InputError as exc:  # a device these patients cannot wear
                 name = worn.field_of(exc.field) if exc.field.startswith("device") else "mass_min"
-                errors[name] = exc.message
+                errors[name] = refusals.translated(exc.message)
             else:
                 context.update(
                     result=answer,
