@@ -13,6 +13,9 @@ from fastapi.templating import Jinja2Templates
 from jinja2 import pass_context
 from jinja2.filters import do_format, do_round
 
+from app import i18n
+from app.language import PARAMETER
+from app.web import cautions
 from estimator import __version__
 from estimator.body.anthropometry import ANTHROPOMETRIC_TABLES
 from estimator.device import PART_REFERENCE
@@ -22,6 +25,11 @@ from estimator.motion.trajectory import TRAJECTORY_KINDS
 ROOT: Final = Path(__file__).resolve().parents[2]
 STATIC_DIR: Final = ROOT / "static"
 TEMPLATES: Final = Jinja2Templates(directory=ROOT / "templates")
+TEMPLATES.env.add_extension("jinja2.ext.i18n")
+# Newstyle gettext: ``_("... %(name)s", name=x)`` escapes ``x`` and keeps autoescape (app.i18n).
+TEMPLATES.env.install_gettext_callables(  # type: ignore[attr-defined]
+    i18n.gettext, i18n.ngettext, newstyle=True, pgettext=i18n.pgettext, npgettext=i18n.npgettext
+)
 # Templates ship with the code: no file check on every page (a deployment restarts to update).
 TEMPLATES.env.auto_reload = False
 
@@ -55,8 +63,34 @@ def round_number(
     return do_round(value, precision, method) + 0.0  # IEEE 754: -0.0 + 0.0 is +0.0
 
 
+@pass_context
+def plain_gettext(context: Any, message: str) -> str:
+    """Return ``message`` in the request's language, as plain text (the ``t`` filter, ``_t``).
+
+    It takes the context so that Jinja never folds it as a constant at compile time: a
+    ``"Thigh"|t`` evaluated once, in whatever language the first page was, would stay so.
+    """
+    return i18n.gettext(message)
+
+
 TEMPLATES.env.filters["format"] = format_number
 TEMPLATES.env.filters["round"] = round_number
+
+
+# ``{{ label|t }}``: a sentence the code holds (a field's label, a choice's words), marked N_ there,
+# in the request's language; plain text, escaped as any value is (``_()`` is for the templates' own).
+@pass_context
+def caution_words(context: Any, sentence: str) -> str:
+    """Return an estimate's caution in the request's language (``{{ w|caution }}``, app.web.cautions)."""
+    return cautions.translated(sentence)
+
+
+TEMPLATES.env.filters["t"] = plain_gettext
+TEMPLATES.env.filters["caution"] = caution_words
+# ``_t("...")``: the templates' own sentence as plain text, escaped as a value is, where it is handed
+# to a macro as a value (a hint): "file's" then stays "file&#39;s" as it always was. `make messages`
+# extracts it as it does ``_``.
+TEMPLATES.env.globals["_t"] = plain_gettext
 
 
 @pass_context
@@ -75,11 +109,30 @@ def answer_url(context: Any, name: str, value: str) -> str:
     return f"{request.scope.get('root_path', '')}{request.url.path}?{urlencode([*items, (name, value)])}"
 
 
+@pass_context
+def lang_url(context: Any, path: str) -> str:
+    """Return ``path`` behind any ``root_path``, with this page's ``?lang`` when its query has one.
+
+    The cookie keeps the language from page to page; a link that names it too keeps it where
+    cookies are refused. Without ``?lang`` the link is the path alone, as it always was.
+    """
+    request = context["request"]
+    chosen = request.query_params.get(PARAMETER)
+    root = request.scope.get("root_path", "")
+    if i18n.language_of(chosen or "") is None:
+        return f"{root}{path}"
+    return f"{root}{path}{'&' if '?' in path else '?'}{urlencode([(PARAMETER, i18n.current())])}"
+
+
 # JOINTS: the joints in order, for the templates to loop over rather than name.
 # The registries, so that pages name tables and trajectories as the domain does.
 TEMPLATES.env.globals.update(
     static_url=static_url,
     answer_url=answer_url,
+    lang_url=lang_url,
+    language=i18n.current,
+    languages=i18n.LANGUAGES,
+    language_names=i18n.NAMES,
     JOINTS=JOINTS,
     anthropometric_tables=ANTHROPOMETRIC_TABLES,
     trajectory_kinds=TRAJECTORY_KINDS,

@@ -20,9 +20,11 @@ from typing import Any, Final
 from fastapi import APIRouter, Request, Response
 from fastapi.responses import HTMLResponse
 
+from app.contract import refusals
 from app.contract.estimate import EstimateRequest, EstimateResponse, Patient
 from app.contract.problems import MEDIA_TYPE, FieldProblem, invalid
 from app.heavy import in_thread
+from app.i18n import N_
 from app.service import fit
 from app.service.estimate import PageResult, page, profile_of, run, table_segments, to_domain
 from app.service.files import attachment, profile_csv
@@ -57,7 +59,7 @@ def _solve(form: forms.Form) -> tuple[EstimateRequest | None, PageResult | None]
             name = form.field_of(exc.field)
             if name in form.errors:
                 break
-            form.refuse(name, exc.message)
+            form.refuse(name, refusals.translated(exc.message))
             request = forms.accepted_request(form)
         else:
             return (request, None) if form.errors else (request, result)
@@ -84,14 +86,14 @@ _BLANK_PLACEHOLDERS: Final = MappingProxyType(_table_values(Patient.model_valida
 
 #: The changes the "if the patient were different" table shows: key, label, step in the key's unit.
 WHAT_IF: Final = (
-    ("body_mass", "+10 kg body mass", 10.0),
-    ("height", "+5 cm height", 0.05),
-    ("shank.mass_kg", "+1 kg per shank", 1.0),
-    ("shank.length_m", "+1 cm shank length", 0.01),
-    ("thigh.mass_kg", "+1 kg per thigh", 1.0),
-    ("thigh.length_m", "+1 cm thigh length", 0.01),
-    ("hat.mass_kg", "+5 kg trunk", 5.0),
-    ("hat.com_from_hip_m", "trunk centre of mass 1 cm higher", 0.01),
+    ("body_mass", N_("+10 kg body mass"), 10.0),
+    ("height", N_("+5 cm height"), 0.05),
+    ("shank.mass_kg", N_("+1 kg per shank"), 1.0),
+    ("shank.length_m", N_("+1 cm shank length"), 0.01),
+    ("thigh.mass_kg", N_("+1 kg per thigh"), 1.0),
+    ("thigh.length_m", N_("+1 cm thigh length"), 0.01),
+    ("hat.mass_kg", N_("+5 kg trunk"), 5.0),
+    ("hat.com_from_hip_m", N_("trunk centre of mass 1 cm higher"), 0.01),
 )
 
 
@@ -205,7 +207,7 @@ def _download(request: Request) -> EstimateResponse | Response:
                 estimate_request.model_copy(update={"include_profile": True, "include_simpler_models": True})
             )
         except InputError as exc:
-            form.errors[form.field_of(exc.field)] = exc.message
+            form.errors[form.field_of(exc.field)] = refusals.translated(exc.message)
     problem = invalid([FieldProblem(field=k, message=v) for k, v in form.errors.items()])
     return Response(problem.model_dump_json(), status_code=problem.status, media_type=MEDIA_TYPE)
 
