@@ -125,6 +125,14 @@ PARTS: Final = (
     N_("Winter 2009 (Dempster, one male table)"),
     N_("young adult athletes"),
     N_("adults"),
+    # A recorded file cut in motion: each joint's change, listed (estimator/recorded/edges.py); the
+    # list's shapes last, so that a part above with a comma in it is read as that part first, and
+    # the list before its item (whose percentage would read the rest of the list).
+    N_("knee"),
+    N_("hip"),
+    N_("ankle"),
+    N_("{first}, {rest}"),
+    N_("{joint} {percent} %"),
 )
 
 

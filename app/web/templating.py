@@ -14,6 +14,7 @@ from jinja2 import pass_context
 from jinja2.filters import do_format, do_round
 
 from app import i18n
+from app.contract import refusals
 from app.language import PARAMETER
 from app.web import cautions
 from estimator import __version__
@@ -85,8 +86,15 @@ def caution_words(context: Any, sentence: str) -> str:
     return cautions.translated(sentence)
 
 
+@pass_context
+def reason_words(context: Any, sentence: str) -> str:
+    """Return why a simulated rise fails in the request's language (``{{ r.message|reason }}``)."""
+    return refusals.reason(sentence)
+
+
 TEMPLATES.env.filters["t"] = plain_gettext
 TEMPLATES.env.filters["caution"] = caution_words
+TEMPLATES.env.filters["reason"] = reason_words
 # ``_t("...")``: the templates' own sentence as plain text, escaped as a value is, where it is handed
 # to a macro as a value (a hint): "file's" then stays "file&#39;s" as it always was. `make messages`
 # extracts it as it does ``_``.

@@ -146,7 +146,7 @@ class RecordedForm:
             part = "forces" if exc.field.startswith("forces") else "file"
             where = PAGE_FIELDS.get(exc.field, part)
             self.errors[where] = (
-                f"{exc.field}: {refusals.translated(exc.message)}"
+                f"{refusals.place(exc.field)}: {refusals.translated(exc.message)}"
                 if where in ("file", "forces")
                 else refusals.translated(exc.message)
             )

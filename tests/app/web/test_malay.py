@@ -113,9 +113,7 @@ POSTED = {
     "recorded rise, results": (f"/recorded?{QUERY}", {"cutoff": "4"}, "."),
     "recorded rise, refused file": (f"/recorded?{QUERY}", {"cutoff": "4"}, ","),
 }
-NOT_YET = {
-    "recorded rise, refused file": "the recording's refusals: the domain's InputError sentences (estimator/)",
-}
+NOT_YET: dict[str, str] = {}
 
 
 def english_left(html: str) -> list[str]:
