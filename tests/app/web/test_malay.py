@@ -71,6 +71,18 @@ NAMES = ("STS Torque", "de Leva", "Winter", "Dempster", "J Biomech", "OpenSim", 
 READ_ATTRIBUTES = ("aria-label", "title", "alt", "placeholder")
 
 QUERY = "mass=75&mass_unit=kg&height=175&height_unit=cm&sex=male"
+#: The simulation page's motors as its form first shows them for the default man, the knee's at 40 %
+#: of its peak and continuous torque (tests/app/web/test_simulate_page.py's weak knee): a rise
+#: that fails, so the page says why.
+_MOTOR = "cont={cont}&{j}_peak={peak}&{j}_speed={speed}&{j}_ratio=100&{j}_eff=90&{j}_inertia=0&{j}_power="
+WEAK_KNEE = "&".join(
+    f"{j}_" + _MOTOR.format(j=j, cont=cont, peak=peak, speed=speed)
+    for j, cont, peak, speed in (
+        ("ankle", 0.213859, 0.311555, 1586.8),
+        ("knee", 0.28673, 0.510116, 7572.12),
+        ("hip", 0.845822, 1.47561, 10524.8),
+    )
+)
 #: Each page and state: its name, then the address it is asked at.
 PAGES = {
     "calculator, empty": "/",
@@ -87,6 +99,7 @@ PAGES = {
     "simulate, empty": "/simulate",
     "simulate, patient": f"/simulate?{QUERY}",
     "simulate, refusals": "/simulate?mass=abc&height=175&height_unit=cm&sex=male",
+    "simulate, a motor too small": f"/simulate?{QUERY}&run=1&{WEAK_KNEE}&bandwidth=4&damping=1&rate=1000",
     "devices": "/devices",
     "devices, retired too": "/devices?retired=1",
     "new device profile": "/devices/new",
@@ -112,6 +125,10 @@ POSTED = {
     "motor check, no motor": (f"/motors?{QUERY}", {"rises": "20", "stand": "30"}, None),
     "recorded rise, results": (f"/recorded?{QUERY}", {"cutoff": "4"}, "."),
     "recorded rise, refused file": (f"/recorded?{QUERY}", {"cutoff": "4"}, ","),
+    "recorded rise, cut-off too high": (f"/recorded?{QUERY}", {"cutoff": "200"}, "."),
+    "recorded rise, part too short": (f"/recorded?{QUERY}", {"cutoff": "4", "start": "1", "end": "1.2"}, "."),
+    "recorded rise, part ends first": (f"/recorded?{QUERY}", {"cutoff": "4", "start": "2", "end": "1"}, "."),
+    "recorded rise, start outside": (f"/recorded?{QUERY}", {"cutoff": "4", "start": "99"}, "."),
 }
 NOT_YET: dict[str, str] = {}
 
@@ -179,3 +196,10 @@ def test_the_heuristic_finds_an_english_sentence_and_passes_malay() -> None:
     assert english_left('<p>Masukkan jisim badan.</p><a lang="en">English</a>') == []
     assert english_left('<input aria-label="Patient, motion and device">') == ["Patient, motion and device"]
     assert english_left("<p>150.2 N·m, 3000 rpm, 1.75 m, 5 ft 9 in, de Leva 1996</p>") == []
+
+
+def test_the_simulation_that_fails_says_why_in_malay(client: TestClient) -> None:
+    soup = BeautifulSoup(client.get(PAGES["simulate, a motor too small"]).text, "html.parser")
+    reasons = [li.get_text() for li in soup.select("#reasons li")]
+    assert reasons
+    assert reasons[0].startswith("Motor lutut mencapai had torknya dahulu")
