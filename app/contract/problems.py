@@ -130,12 +130,13 @@ def from_input_error(exc: InputError) -> Problem:
 
 def from_engine_unavailable(exc: EngineUnavailableError) -> Problem:
     """Return the problem for a cross-check this server cannot run (501)."""
+    reason = refusals.engine(str(exc))  # the domain's English, in the request's language
     return problem_of(
         "engine-unavailable",
         501,
-        _("{reason} Send the request with cross_check false, or install 'pin'.").format(reason=exc),
+        _("{reason} Send the request with cross_check false, or install 'pin'.").format(reason=reason),
         title="The cross-check engine is not installed",
-        errors=[FieldProblem(field="cross_check", message=str(exc))],
+        errors=[FieldProblem(field="cross_check", message=reason)],
     )
 
 

@@ -221,6 +221,19 @@ PLACES: Final = (
 )
 
 
+#: Why the cross-check cannot run (estimator/mechanics/engine.py's EngineUnavailableError), the
+#: package's name and where it is published kept as the domain names them.
+ENGINE: Final = (
+    N_("the Pinocchio engine is not installed on this server ({registry} package {name})"),
+    N_("the Pinocchio engine is not installed on this server"),
+)
+
+
+def engine(message: str) -> str:
+    """Return why the cross-check engine is unavailable in the request's language (as it is if unknown)."""
+    return read_back(message, ENGINE)
+
+
 def place(field: str) -> str:
     """Return where in an uploaded file a refusal points, in the request's language (as it is if unknown)."""
     return read_back(field, PLACES)

@@ -23,6 +23,8 @@ from estimator.spreadsheet import too_many_cells
 ESTIMATOR = Path(__file__).resolve().parents[3] / "estimator"
 #: The functions that make an InputError from a message: the message's argument, by position.
 MAKERS = {"InputError": 1, "_fail": 1}
+#: The engine's own refusal: why the cross-check cannot run.
+ENGINE_MAKERS = {"EngineUnavailableError": 0}
 #: A value the domain computes, as the sentence shows it: a word with no English in it.
 SAMPLE = "7"
 
@@ -44,14 +46,14 @@ def _variants(node: ast.expr) -> Iterator[str]:
         yield SAMPLE
 
 
-def _messages() -> list[tuple[str, str]]:
+def _messages(makers: dict[str, int] = MAKERS) -> list[tuple[str, str]]:
     """Return each refusal estimator/ raises, as (where, sentence) with sample values."""
     found = []
     for path in sorted(ESTIMATOR.rglob("*.py")):
         for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
             if not (isinstance(node, ast.Call) and isinstance(node.func, ast.Name)):
                 continue
-            at = MAKERS.get(node.func.id)
+            at = makers.get(node.func.id)
             if at is None or len(node.args) <= at:
                 continue
             message = node.args[at]
@@ -68,6 +70,16 @@ def test_every_refusal_estimator_raises_is_read_back_in_malay() -> None:
     with speaking("ms"):
         left = [(where, text) for where, text in found if refusals.translated(text) == text]
     assert left == []
+
+
+def test_the_engine_says_why_it_is_unavailable_in_malay() -> None:
+    found = _messages(ENGINE_MAKERS)
+    assert len(found) >= 2
+    with speaking("ms"):
+        malay = [refusals.engine(text) for _, text in found]
+    assert [m for m in malay if not m.startswith("enjin Pinocchio tidak dipasang")] == []
+    with speaking("en"):
+        assert [refusals.engine(text) for _, text in found] == [text for _, text in found]
 
 
 def test_a_refusal_made_by_a_helper_is_read_back_too() -> None:
