@@ -13,10 +13,17 @@ from __future__ import annotations
 import ast
 from collections.abc import Iterator
 from pathlib import Path
+from types import SimpleNamespace
+from typing import Any, cast
+
+import pytest
 
 from app.contract import refusals
 from app.i18n import speaking
 from app.web.cautions import translated as caution
+from estimator.device import parts
+from estimator.device.kinds import KINDS
+from estimator.errors import InputError
 from estimator.recorded.edges import cut_caution
 from estimator.spreadsheet import too_many_cells
 
@@ -145,3 +152,18 @@ def test_the_file_cut_in_motion_names_its_joints_in_malay() -> None:
     assert "lutut 12 %, pinggul 5 %, buku lali 31 %" in malay
     with speaking("en"):
         assert caution(text) == text
+
+
+def test_a_device_refusal_translates_its_kinds_and_choices() -> None:
+    prosthesis = next(kind for kind in KINDS.values() if kind.name == "prosthesis")
+    device = cast(Any, SimpleNamespace(replaces=("hat",), residual_length_fraction=None))
+    with pytest.raises(InputError) as refused:
+        parts._check_replaces(device, prosthesis)
+    with speaking("ms"):
+        malay = refusals.translated(refused.value.message)
+        legs = refusals.translated(
+            "a exoskeleton is worn on both legs or one leg; legs 'three' is not possible"
+        )
+    assert malay.startswith("kaki palsu: tidak boleh menggantikan ['hat']; ia mesti menyatakan segmen kaki")
+    assert "; atau ['shank', 'foot'] untuk kaki palsu lutut-buku lali-tapak kaki" in malay
+    assert legs == "eksoskeleton dipakai pada kedua-dua kaki atau satu kaki; legs 'three' tidak mungkin"
