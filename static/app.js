@@ -137,6 +137,23 @@
   inputs.forEach(function (el) { el.addEventListener("input", write); });
 })();
 
+// Every printed page's number, in the page's own words ("Page {page} of {pages}", from the
+// catalogue): the rule of the margin box (static/app.css, @page) rewritten with them.
+(function () {
+  "use strict";
+  var words = document.querySelector('meta[name="page-numbers"]');
+  var sheet = Array.prototype.find.call(document.styleSheets, function (s) {
+    return s.href && s.href.indexOf("app.css") !== -1;
+  });
+  if (!words || !sheet) { return; }
+  var content = words.content.split(/(\{pages?\})/).filter(Boolean).map(function (part) {
+    if (part === "{page}") { return "counter(page)"; }
+    if (part === "{pages}") { return "counter(pages)"; }
+    return '"' + part.replace(/[\\"]/g, "\\$&") + '"';
+  }).join(" ");
+  sheet.insertRule("@page { @bottom-right { content: " + content + "; } }", sheet.cssRules.length);
+})();
+
 (function () {
   "use strict";
   var print = document.querySelector(".print-button");
