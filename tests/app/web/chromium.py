@@ -48,6 +48,20 @@ def rated(page: Any, joint: str) -> float:
     return float(text.split()[0])
 
 
+def asked_about_30_percent(page: Any) -> Any:
+    """Send the calculator's form with its assist typed as 0.3; return the question it asks.
+
+    Checked: the page asks "Did you mean 30 %?" and computes nothing until it is answered.
+    """
+    page.fill("#assist", "0.3")
+    page.click("form#calculator button[type=submit]")
+    question = page.locator("#assist-error")
+    question.wait_for()
+    assert question.inner_text().startswith("Did you mean 30 %?")
+    assert page.locator("#results").count() == 0  # nothing computed until answered
+    return question
+
+
 def serious(page: Any) -> list[str]:
     """Return the page's serious and critical axe-core violations of WCAG 2.2 A/AA."""
     from axe_playwright_python.sync_playwright import Axe

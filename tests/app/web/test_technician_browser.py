@@ -48,12 +48,7 @@ def _calculator(page: Any, server: str) -> str:
     page.fill("#height_in", "9")
     assert page.inner_text("#height-conversion") == "5 ft 9 in = 175.3 cm"
     page.check("input[name=sex][value=male]")
-    page.fill("#assist", "0.3")
-    page.click("form#calculator button[type=submit]")
-    question = page.locator("#assist-error")
-    question.wait_for()
-    assert question.inner_text().startswith("Did you mean 30 %?")
-    assert page.locator("#results").count() == 0  # nothing computed until answered
+    question = chromium.asked_about_30_percent(page)
     question.get_by_role("link", name="Yes, 30 %").click()
     page.wait_for_selector("#results")
     _answer_says_continuous(page, "rise", "RMS over the rise")

@@ -16,12 +16,7 @@ def test_an_assist_of_0_3_asks_and_30_percent_is_rated(page: Any, server: str) -
     page.fill("#mass", "75")
     page.fill("#height", "175")
     page.check("input[name=sex][value=male]")
-    page.fill("#assist", "0.3")
-    page.click("button[type=submit]")
-    question = page.locator("#assist-error")
-    question.wait_for()
-    assert question.inner_text().startswith("Did you mean 30 %?")
-    assert page.locator("#results").count() == 0  # nothing computed until answered
+    question = chromium.asked_about_30_percent(page)
     assert chromium.serious(page) == []
     question.get_by_role("link", name="Yes, 30 %").click()
     page.wait_for_selector("#results")
